@@ -1,0 +1,60 @@
+#pragma once
+
+// Stereo calibration from ROS camera_info YAML files (the format camera_calibration and
+// camera_info_manager write), and the camera's mounting on the robot.
+
+#include <string>
+#include <vector>
+
+namespace stand_in_line::perception {
+
+// One camera_info file, as ROS stores it (row-major matrices).
+struct CameraInfo {
+  std::string camera_name;
+  int width = 0;   // [px]
+  int height = 0;  // [px]
+  std::string distortion_model = "plumb_bob";
+  std::vector<double> K = std::vector<double>(9, 0.0);  // 3x3 camera matrix
+  std::vector<double> D;                                // distortion coefficients
+  std::vector<double> R = {1, 0, 0, 0, 1, 0, 0, 0, 1};   // 3x3 rectification
+  std::vector<double> P = std::vector<double>(12, 0.0);  // 3x4 projection (rectified)
+};
+
+// Reads a camera_info YAML file; throws std::runtime_error naming the file and the bad field.
+CameraInfo LoadCameraInfo(const std::string& path);
+// Writes a camera_info YAML file readable by LoadCameraInfo and by camera_info_manager.
+void SaveCameraInfo(const std::string& path, const CameraInfo& info);
+
+// The rectified pair as the distance map needs it.
+struct StereoCalibration {
+  int width = 0;    // [px]
+  int height = 0;   // [px]
+  double fx = 0.0;  // [px] rectified focal length (P[0,0] of both cameras)
+  double fy = 0.0;  // [px]
+  double cx = 0.0;  // [px] left principal point
+  double cy = 0.0;  // [px]
+  // [px] cx_left - cx_right: added to a measured disparity to get the true one (0 when the
+  // rectification used zero-disparity alignment).
+  double cx_offset = 0.0;
+  double baseline = 0.0;  // [m] from the right projection matrix: Tx = -fx * baseline
+
+  // Builds from the two files' projection matrices; throws std::runtime_error when the pair is
+  // not rectified (different image sizes, focal lengths, rows, or no horizontal baseline).
+  static StereoCalibration FromCameraInfo(const CameraInfo& left, const CameraInfo& right);
+  // Loads `dir`/left.yaml and `dir`/right.yaml.
+  static StereoCalibration Load(const std::string& dir);
+  // The two camera_info records of an ideal rectified pair with these parameters.
+  CameraInfo LeftInfo() const;
+  CameraInfo RightInfo() const;
+};
+
+// Where the stereo head sits on the robot. The robot-frame origin is on the floor under the left
+// camera's optical centre: x forward (the robot's forward, unaffected by pan), y left, z up
+// (REP-103).
+struct CameraMount {
+  double height_m = 1.2;  // [m] optical centre above the floor
+  double pan_rad = 0.0;   // [rad] about +z, positive = looking left
+  double tilt_rad = 0.0;  // [rad] positive = looking down
+};
+
+}  // namespace stand_in_line::perception

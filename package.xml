@@ -1,0 +1,28 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>stand_in_line</name>
+  <version>0.1.0</version>
+  <description>
+    A social robot that stands in line (Nakauchi and Simmons): stereo people detection, the
+    personal-space model of a line of people, the stand-in-line behaviour and the coffee run,
+    with a Bullet simulation of the robot Xavier and the people who queue.
+  </description>
+  <maintainer email="stand_in_line@example.org">stand_in_line developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <!-- scripts/deps.sh maps each key below to its Debian package and installs them: this file is
+       the one list of dependencies. -->
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>eigen</depend>
+  <depend>libopencv-dev</depend>
+  <depend>yaml-cpp</depend>
+  <depend>nlohmann-json3-dev</depend>
+  <depend>bullet</depend>
+
+  <test_depend>gtest</test_depend>
+  <test_depend>benchmark</test_depend>
+  <test_depend>libpcl-all-dev</test_depend>
+  <test_depend>clang-format</test_depend>
+  <test_depend>imagemagick</test_depend>
+</package>

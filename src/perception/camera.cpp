@@ -1,0 +1,167 @@
+#include "stand_in_line/perception/camera.h"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+namespace stand_in_line::perception {
+namespace {
+
+std::vector<double> ReadMatrix(const YAML::Node& root, const std::string& key, int rows, int cols,
+                               const std::string& path, bool required) {
+  const YAML::Node node = root[key];
+  if (!node) {
+    if (required) throw std::runtime_error(path + ": missing field '" + key + "'");
+    return {};
+  }
+  try {
+    const YAML::Node data = node["data"];
+    if (!data || !data.IsSequence()) {
+      throw std::runtime_error(path + ": field '" + key + "' has no 'data' list");
+    }
+    auto values = data.as<std::vector<double>>();
+    if (rows > 0 && static_cast<int>(values.size()) != rows * cols) {
+      throw std::runtime_error(path + ": field '" + key + "' needs " +
+                               std::to_string(rows * cols) + " values, has " +
+                               std::to_string(values.size()));
+    }
+    for (double v : values) {
+      if (!std::isfinite(v)) throw std::runtime_error(path + ": field '" + key + "' not finite");
+    }
+    return values;
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": field '" + key + "': " + e.msg);
+  }
+}
+
+void WriteMatrix(YAML::Emitter& out, const std::string& key, const std::vector<double>& values,
+                 int rows, int cols) {
+  out << YAML::Key << key << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "rows" << YAML::Value << rows;
+  out << YAML::Key << "cols" << YAML::Value << cols;
+  out << YAML::Key << "data" << YAML::Value << YAML::Flow << values;
+  out << YAML::EndMap;
+}
+
+}  // namespace
+
+CameraInfo LoadCameraInfo(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error(path + ": cannot open camera_info file");
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": not valid YAML (" + e.msg + ")");
+  }
+  if (!root.IsMap()) throw std::runtime_error(path + ": not a camera_info mapping");
+  CameraInfo info;
+  try {
+    if (!root["image_width"] || !root["image_height"]) {
+      throw std::runtime_error(path + ": missing field 'image_width' or 'image_height'");
+    }
+    info.width = root["image_width"].as<int>();
+    info.height = root["image_height"].as<int>();
+    if (root["camera_name"]) info.camera_name = root["camera_name"].as<std::string>();
+    if (root["distortion_model"]) {
+      info.distortion_model = root["distortion_model"].as<std::string>();
+    }
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": " + e.msg);
+  }
+  if (info.width <= 0 || info.height <= 0) {
+    throw std::runtime_error(path + ": image size must be positive");
+  }
+  info.K = ReadMatrix(root, "camera_matrix", 3, 3, path, true);
+  info.D = ReadMatrix(root, "distortion_coefficients", 0, 0, path, false);
+  auto rect = ReadMatrix(root, "rectification_matrix", 3, 3, path, false);
+  if (!rect.empty()) info.R = rect;
+  info.P = ReadMatrix(root, "projection_matrix", 3, 4, path, true);
+  return info;
+}
+
+void SaveCameraInfo(const std::string& path, const CameraInfo& info) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "image_width" << YAML::Value << info.width;
+  out << YAML::Key << "image_height" << YAML::Value << info.height;
+  out << YAML::Key << "camera_name" << YAML::Value << info.camera_name;
+  WriteMatrix(out, "camera_matrix", info.K, 3, 3);
+  out << YAML::Key << "distortion_model" << YAML::Value << info.distortion_model;
+  WriteMatrix(out, "distortion_coefficients", info.D, 1, static_cast<int>(info.D.size()));
+  WriteMatrix(out, "rectification_matrix", info.R, 3, 3);
+  WriteMatrix(out, "projection_matrix", info.P, 3, 4);
+  out << YAML::EndMap;
+  std::ofstream file(path);
+  if (!file) throw std::runtime_error(path + ": cannot write camera_info file");
+  file << out.c_str() << "\n";
+  if (!file) throw std::runtime_error(path + ": write failed");
+}
+
+StereoCalibration StereoCalibration::FromCameraInfo(const CameraInfo& left,
+                                                    const CameraInfo& right) {
+  const auto fail = [](const std::string& why) {
+    throw std::runtime_error("calibration is not a rectified stereo pair: " + why);
+  };
+  if (left.width != right.width || left.height != right.height) {
+    fail("left and right image sizes differ");
+  }
+  const auto& pl = left.P;
+  const auto& pr = right.P;
+  // Rectified pair: same fx, fy and cy; the left camera at the origin; the right one shifted
+  // along x only (P_right[0,3] = -fx * baseline, P_right[1,3] = 0).
+  const double tol = 1e-6 * std::max(1.0, std::abs(pl[0]));
+  if (pl[0] <= 0.0 || pl[5] <= 0.0) fail("focal length in the left projection matrix is not > 0");
+  if (std::abs(pl[0] - pr[0]) > tol || std::abs(pl[5] - pr[5]) > tol) {
+    fail("left and right projection matrices have different focal lengths");
+  }
+  if (std::abs(pl[6] - pr[6]) > 1e-3) fail("left and right principal rows (cy) differ");
+  if (std::abs(pl[3]) > tol || std::abs(pl[7]) > tol) {
+    fail("left projection matrix has a translation");
+  }
+  if (std::abs(pr[7]) > tol) fail("right projection matrix has a vertical translation");
+  if (std::abs(pl[1]) > tol || std::abs(pl[4]) > tol || std::abs(pr[1]) > tol) {
+    fail("projection matrices are skewed");
+  }
+  StereoCalibration c;
+  c.width = left.width;
+  c.height = left.height;
+  c.fx = pl[0];
+  c.fy = pl[5];
+  c.cx = pl[2];
+  c.cy = pl[6];
+  c.cx_offset = pl[2] - pr[2];
+  c.baseline = -pr[3] / pr[0];
+  if (!(c.baseline > 0.0)) {
+    fail("right projection matrix gives no positive baseline (P[0,3] must be -fx*baseline < 0)");
+  }
+  return c;
+}
+
+StereoCalibration StereoCalibration::Load(const std::string& dir) {
+  return FromCameraInfo(LoadCameraInfo(dir + "/left.yaml"), LoadCameraInfo(dir + "/right.yaml"));
+}
+
+CameraInfo StereoCalibration::LeftInfo() const {
+  CameraInfo info;
+  info.camera_name = "left";
+  info.width = width;
+  info.height = height;
+  info.K = {fx, 0, cx, 0, fy, cy, 0, 0, 1};
+  info.D = {0, 0, 0, 0, 0};
+  info.P = {fx, 0, cx, 0, 0, fy, cy, 0, 0, 0, 1, 0};
+  return info;
+}
+
+CameraInfo StereoCalibration::RightInfo() const {
+  CameraInfo info = LeftInfo();
+  info.camera_name = "right";
+  const double cxr = cx - cx_offset;
+  info.K[2] = cxr;
+  info.P = {fx, 0, cxr, -fx * baseline, 0, fy, cy, 0, 0, 0, 1, 0};
+  return info;
+}
+
+}  // namespace stand_in_line::perception

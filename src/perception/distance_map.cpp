@@ -1,0 +1,142 @@
+#include "stand_in_line/perception/distance_map.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace stand_in_line::perception {
+namespace {
+constexpr const char* kSection = "distance_map";
+}
+
+DistanceMapOptions DistanceMapOptions::Load(OptionReader& reader) {
+  DistanceMapOptions o;
+  reader.Get("cell_size_m", &o.cell_size_m);
+  reader.Get("lateral_half_width_m", &o.lateral_half_width_m);
+  reader.Get("min_height_m", &o.min_height_m);
+  reader.Get("max_height_m", &o.max_height_m);
+  reader.Get("min_depth_m", &o.min_depth_m);
+  reader.Get("max_depth_m", &o.max_depth_m);
+  reader.Get("merge_depth_m", &o.merge_depth_m);
+  reader.Finish();
+  o.Validate();
+  return o;
+}
+
+void DistanceMapOptions::Validate() const {
+  RequireInRange(cell_size_m, 0.002, 0.10, kSection, "cell_size_m");
+  RequireInRange(lateral_half_width_m, 0.1, 20.0, kSection, "lateral_half_width_m");
+  RequireInRange(min_height_m, -1.0, 3.0, kSection, "min_height_m");
+  RequireOption(max_height_m > min_height_m && max_height_m <= 5.0, kSection, "max_height_m",
+                "must be above min_height_m and at most 5", max_height_m);
+  RequirePositive(min_depth_m, kSection, "min_depth_m");
+  RequireOption(max_depth_m > min_depth_m && max_depth_m <= 50.0, kSection, "max_depth_m",
+                "must be above min_depth_m and at most 50", max_depth_m);
+  RequireNonNegative(merge_depth_m, kSection, "merge_depth_m");
+  RequireOption((max_height_m - min_height_m) / cell_size_m * 2.0 * lateral_half_width_m /
+                        cell_size_m <
+                    5e7,
+                kSection, "cell_size_m", "gives a grid of more than 5e7 cells", cell_size_m);
+}
+
+Eigen::Vector3d DistanceMap::Point(int r, int c, double d) const {
+  const Eigen::Vector2d xy = ToRobot(d, Lateral(c));
+  return {xy.x(), xy.y(), Height(r)};
+}
+
+Eigen::Vector2d DistanceMap::ToRobot(double forward, double lateral) const {
+  const double cp = std::cos(pan);
+  const double sp = std::sin(pan);
+  return {forward * cp - lateral * sp, forward * sp + lateral * cp};
+}
+
+size_t DistanceMap::Occupied() const {
+  size_t n = 0;
+  for (float d : depth) n += d > 0.0F ? 1 : 0;
+  return n;
+}
+
+DistanceMapBuilder::DistanceMapBuilder(DistanceMapOptions options) : options_(std::move(options)) {
+  options_.Validate();
+}
+
+DistanceMap DistanceMapBuilder::Build(const cv::Mat& disparity,
+                                      const StereoCalibration& calibration,
+                                      const CameraMount& mount) const {
+  if (disparity.empty()) throw std::invalid_argument("disparity image is empty");
+  if (disparity.type() != CV_16SC1 && disparity.type() != CV_32FC1 &&
+      disparity.type() != CV_16UC1) {
+    throw std::invalid_argument("disparity must be 16-bit (1/16 px) or 32-bit float (px)");
+  }
+  if (disparity.cols != calibration.width || disparity.rows != calibration.height) {
+    throw std::invalid_argument("disparity size " + std::to_string(disparity.cols) + "x" +
+                                std::to_string(disparity.rows) +
+                                " differs from the calibration's " +
+                                std::to_string(calibration.width) + "x" +
+                                std::to_string(calibration.height));
+  }
+  const auto& o = options_;
+  DistanceMap map;
+  map.cell = o.cell_size_m;
+  map.min_height = o.min_height_m;
+  map.min_lateral = -o.lateral_half_width_m;
+  map.pan = mount.pan_rad;
+  map.rows = static_cast<int>(std::ceil((o.max_height_m - o.min_height_m) / o.cell_size_m));
+  map.cols = static_cast<int>(std::ceil(2.0 * o.lateral_half_width_m / o.cell_size_m));
+  map.depth.assign(static_cast<size_t>(map.rows) * map.cols, 0.0F);
+  std::vector<uint16_t> count(map.depth.size(), 0);
+
+  // Eq. 1 with the paper's (y_i + f) written as the pinhole's y_i: the paper measures depth from
+  // the image plane, f metres behind the lens, which is below a millimetre and meaningless when
+  // f is in pixels. Camera optical frame: X right, Y down, Z forward.
+  //   Z = f * b / d,  X = (u - cx) Z / fx,  Y = (v - cy) Z / fy.
+  // A camera tilted down by t sees, in the level view frame (forward, left, up):
+  //   forward = Z cos t - Y sin t,  left = -X,  up = h - Z sin t - Y cos t.
+  const double fb = calibration.fx * calibration.baseline;
+  const double ct = std::cos(mount.tilt_rad);
+  const double st = std::sin(mount.tilt_rad);
+  const double inv_cell = 1.0 / o.cell_size_m;
+  const float merge = static_cast<float>(o.merge_depth_m);
+  const bool fixed16 = disparity.type() != CV_32FC1;
+  const double scale = fixed16 ? 1.0 / 16.0 : 1.0;
+  for (int v = 0; v < disparity.rows; ++v) {
+    const double yn = (v - calibration.cy) / calibration.fy;  // Y / Z
+    const auto* row16 = disparity.ptr<int16_t>(v);
+    const auto* row16u = disparity.ptr<uint16_t>(v);
+    const auto* row32 = disparity.ptr<float>(v);
+    for (int u = 0; u < disparity.cols; ++u) {
+      double d = 0.0;
+      if (disparity.type() == CV_16SC1) {
+        d = row16[u];
+      } else if (disparity.type() == CV_16UC1) {
+        d = row16u[u];
+      } else {
+        d = row32[u];
+      }
+      if (!(d > 0.0)) continue;
+      d = d * scale + calibration.cx_offset;
+      if (!(d > 0.0)) continue;
+      const double z = fb / d;
+      const double x = (u - calibration.cx) / calibration.fx * z;
+      const double y = yn * z;
+      const double forward = z * ct - y * st;
+      const double up = mount.height_m - z * st - y * ct;
+      if (forward < o.min_depth_m || forward > o.max_depth_m) continue;
+      const int r = static_cast<int>(std::floor((up - o.min_height_m) * inv_cell));
+      const int c = static_cast<int>(std::floor((-x - map.min_lateral) * inv_cell));
+      if (r < 0 || r >= map.rows || c < 0 || c >= map.cols) continue;
+      const size_t i = static_cast<size_t>(r) * map.cols + c;
+      const auto f = static_cast<float>(forward);
+      float& cell = map.depth[i];
+      if (count[i] == 0 || f < cell - merge) {
+        cell = f;  // first or nearer surface
+        count[i] = 1;
+      } else if (f <= cell + merge) {
+        cell += (f - cell) / static_cast<float>(++count[i]);  // same surface: running mean
+      }
+    }
+  }
+  return map;
+}
+
+}  // namespace stand_in_line::perception

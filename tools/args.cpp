@@ -1,0 +1,58 @@
+#include "args.h"
+
+#include <cmath>
+
+namespace stand_in_line::tools {
+
+ArgParser::ArgParser(const std::vector<std::string>& args, const std::set<std::string>& with_value,
+                     const std::set<std::string>& flags) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (flags.count(a) > 0) {
+      flags_.insert(a);
+    } else if (with_value.count(a) > 0) {
+      if (i + 1 >= args.size()) throw std::invalid_argument("option " + a + " needs a value");
+      values_[a] = args[++i];
+    } else {
+      throw std::invalid_argument("unknown option '" + a + "' (see --help)");
+    }
+  }
+}
+
+std::optional<std::string> ArgParser::Get(const std::string& name) const {
+  const auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::string ArgParser::Require(const std::string& name) const {
+  const auto v = Get(name);
+  if (!v) throw std::invalid_argument("missing required option " + name);
+  return *v;
+}
+
+double ArgParser::Number(const std::string& name, double fallback) const {
+  const auto v = Get(name);
+  if (!v) return fallback;
+  size_t used = 0;
+  double x = 0.0;
+  try {
+    x = std::stod(*v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != v->size() || !std::isfinite(x)) {
+    throw std::invalid_argument("option " + name + ": '" + *v + "' is not a number");
+  }
+  return x;
+}
+
+int ArgParser::Integer(const std::string& name, int fallback) const {
+  const double x = Number(name, fallback);
+  if (x != std::floor(x)) {
+    throw std::invalid_argument("option " + name + ": '" + *Get(name) + "' is not an integer");
+  }
+  return static_cast<int>(x);
+}
+
+}  // namespace stand_in_line::tools

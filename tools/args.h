@@ -1,0 +1,35 @@
+#pragma once
+
+// A small `--key value` parser shared by the sil subcommands: every option must be declared,
+// an unknown option or a missing value is an error naming it.
+
+#include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace stand_in_line::tools {
+
+class ArgParser {
+ public:
+  // `with_value`: options taking a value (e.g. "--left"); `flags`: options without one.
+  ArgParser(const std::vector<std::string>& args, const std::set<std::string>& with_value,
+            const std::set<std::string>& flags = {});
+
+  bool Flag(const std::string& name) const { return flags_.count(name) > 0; }
+  bool Has(const std::string& name) const { return values_.count(name) > 0; }
+  std::optional<std::string> Get(const std::string& name) const;
+  // The value, or throws std::invalid_argument("missing required option --x").
+  std::string Require(const std::string& name) const;
+  // Parses a number; a bad one throws std::invalid_argument naming the option.
+  double Number(const std::string& name, double fallback) const;
+  int Integer(const std::string& name, int fallback) const;
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::set<std::string> flags_;
+};
+
+}  // namespace stand_in_line::tools

@@ -1,0 +1,43 @@
+// sil: the stand_in_line command line. One binary, one subcommand per job; no ROS master needed.
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: sil <command> [options]
+
+commands:
+  detect   detect people in a rectified stereo pair (or a disparity image)
+  render   render a stereo pair of a scene with the Bullet ray-cast renderer
+
+Run 'sil <command> --help' for a command's options.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using stand_in_line::tools::Args;
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string command = argv[1];
+  const Args args(argv + 2, argv + argc);
+  if (command == "--help" || command == "-h" || command == "help") {
+    std::cout << kUsage;
+    return 0;
+  }
+  try {
+    if (command == "detect") return stand_in_line::tools::RunDetect(args, std::cout, std::cerr);
+    if (command == "render") return stand_in_line::tools::RunRender(args, std::cout, std::cerr);
+  } catch (const std::exception& e) {
+    std::cerr << "sil " << command << ": " << e.what() << "\n";
+    return 1;
+  }
+  std::cerr << "sil: unknown command '" << command << "' (see 'sil --help')\n";
+  return 2;
+}
