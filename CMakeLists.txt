@@ -87,6 +87,8 @@ if(CATKIN_ENABLE_TESTING)
   add_test(NAME no_ros_in_core
     COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR} -P
       ${CMAKE_CURRENT_SOURCE_DIR}/test/check_no_ros.cmake)
+  # package.xml and the apt list of scripts/deps.sh name the same dependencies.
+  add_test(NAME deps_match_package_xml COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/deps.sh --check)
   # Formatting is part of the test suite.
   find_program(CLANG_FORMAT NAMES clang-format clang-format-14)
   if(CLANG_FORMAT)

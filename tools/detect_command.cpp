@@ -16,7 +16,8 @@
 namespace stand_in_line::tools {
 namespace {
 
-constexpr const char* kHelp = R"(usage: sil detect (--left L.png --right R.png | --disparity D.png) --calib DIR
+constexpr const char* kHelp =
+    R"(usage: sil detect (--left L.png --right R.png | --disparity D.png) --calib DIR
                   [--camera-height M] [--tilt DEG] [--pan DEG] [--config perception.yaml]
                   [--json OUT.json] [--overlay OUT.png] [--truth truth.json]
 
@@ -49,8 +50,7 @@ cv::Mat ReadImage(const std::string& path, int flags, const char* what) {
 }
 
 double MonotonicSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace
@@ -82,7 +82,8 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   if (!(mount.height_m > 0.0 && mount.height_m < 5.0)) {
     throw std::invalid_argument("--camera-height must be in (0, 5) m");
   }
-  if (std::abs(mount.tilt_rad) >= M_PI_2) throw std::invalid_argument("--tilt must be in (-90, 90)");
+  if (std::abs(mount.tilt_rad) >= M_PI_2)
+    throw std::invalid_argument("--tilt must be in (-90, 90)");
 
   PerceptionOptions options;
   if (const auto config = p.Get("--config")) options = PerceptionOptions::LoadFile(*config);
@@ -115,8 +116,7 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
     total += ms;
   }
   timing["total"] = total;
-  const nlohmann::json doc = {{"people", perception::ToJson(result.people)},
-                              {"timing_ms", timing}};
+  const nlohmann::json doc = {{"people", perception::ToJson(result.people)}, {"timing_ms", timing}};
   out << doc.dump(2) << "\n";
   if (const auto path = p.Get("--json")) {
     std::ofstream file(*path);
@@ -133,9 +133,8 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
         throw std::runtime_error("truth file '" + *truth_path + "': " + e.what());
       }
     }
-    const cv::Mat picture = perception::DrawOverlay(result.people, result.disparity,
-                                                    options.hough, options.stereo.num_disparities,
-                                                    {}, truth);
+    const cv::Mat picture = perception::DrawOverlay(result.people, result.disparity, options.hough,
+                                                    options.stereo.num_disparities, {}, truth);
     bool written = false;
     try {
       written = cv::imwrite(*path, picture);

@@ -23,9 +23,8 @@ std::vector<double> ReadMatrix(const YAML::Node& root, const std::string& key, i
     }
     auto values = data.as<std::vector<double>>();
     if (rows > 0 && static_cast<int>(values.size()) != rows * cols) {
-      throw std::runtime_error(path + ": field '" + key + "' needs " +
-                               std::to_string(rows * cols) + " values, has " +
-                               std::to_string(values.size()));
+      throw std::runtime_error(path + ": field '" + key + "' needs " + std::to_string(rows * cols) +
+                               " values, has " + std::to_string(values.size()));
     }
     for (double v : values) {
       if (!std::isfinite(v)) throw std::runtime_error(path + ": field '" + key + "' not finite");
@@ -141,7 +140,9 @@ StereoCalibration StereoCalibration::FromCameraInfo(const CameraInfo& left,
 }
 
 StereoCalibration StereoCalibration::Load(const std::string& dir) {
-  return FromCameraInfo(LoadCameraInfo(dir + "/left.yaml"), LoadCameraInfo(dir + "/right.yaml"));
+  const CameraInfo left = LoadCameraInfo(dir + "/left.yaml");  // left first: errors in order
+  const CameraInfo right = LoadCameraInfo(dir + "/right.yaml");
+  return FromCameraInfo(left, right);
 }
 
 CameraInfo StereoCalibration::LeftInfo() const {

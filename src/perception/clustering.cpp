@@ -45,7 +45,8 @@ std::vector<Cluster> Clusterer::Extract(const DistanceMap& map) const {
   const int reach = static_cast<int>(std::floor(options_.tolerance_m / map.cell + 1e-9));
   struct Offset {
     int dr, dc;
-    float depth2;  // [m^2] largest squared depth difference still connected
+    ptrdiff_t linear;  // dr * cols + dc
+    float depth2;      // [m^2] largest squared depth difference still connected
   };
   std::vector<Offset> offsets;
   for (int dr = 0; dr <= reach; ++dr) {
@@ -54,14 +55,15 @@ std::vector<Cluster> Clusterer::Extract(const DistanceMap& map) const {
       // "Within 5 cm" includes 5 cm: a relative epsilon keeps exact lattice distances in.
       const double plane2 = (dr * dr + dc * dc) * map.cell * map.cell;
       if (plane2 <= tol2 * (1.0 + 1e-9)) {
-        offsets.push_back({dr, dc, static_cast<float>(std::max(0.0, tol2 - plane2))});
+        offsets.push_back({dr, dc, static_cast<ptrdiff_t>(dr) * cols + dc,
+                           static_cast<float>(std::max(0.0, tol2 - plane2))});
       }
     }
   }
   // Compact occupied cells into ids so union-find touches only them.
   std::vector<int> id(map.depth.size(), -1);
   std::vector<int> cell_of;
-  cell_of.reserve(map.depth.size() / 4);
+  cell_of.reserve(map.depth.size() / 8);
   for (size_t i = 0; i < map.depth.size(); ++i) {
     if (map.depth[i] > 0.0F) {
       id[i] = static_cast<int>(cell_of.size());
@@ -70,53 +72,67 @@ std::vector<Cluster> Clusterer::Extract(const DistanceMap& map) const {
   }
   std::vector<int> parent(cell_of.size());
   std::iota(parent.begin(), parent.end(), 0);
+  const float* depth = map.depth.data();
   for (size_t k = 0; k < cell_of.size(); ++k) {
     const int i = cell_of[k];
     const int r = i / cols;
     const int c = i % cols;
-    const float d = map.depth[i];
+    const float d = depth[i];
+    const bool inside = r + reach < rows && c >= reach && c + reach < cols;
+    int a = Find(parent, static_cast<int>(k));
     for (const auto& o : offsets) {
-      const int rr = r + o.dr;
-      const int cc = c + o.dc;
-      if (rr >= rows || cc < 0 || cc >= cols) continue;
-      const int j = rr * cols + cc;
+      if (!inside) {
+        const int rr = r + o.dr;
+        const int cc = c + o.dc;
+        if (rr >= rows || cc < 0 || cc >= cols) continue;
+      }
+      const ptrdiff_t j = i + o.linear;
       const int kj = id[j];
       if (kj < 0) continue;
-      const float dd = map.depth[j] - d;
+      const float dd = depth[j] - d;
       if (dd * dd > o.depth2) continue;
-      const int a = Find(parent, static_cast<int>(k));
       const int b = Find(parent, kj);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      if (a == b) continue;
+      // Union towards the smaller index, so a root is its set's first cell in scan order.
+      if (a < b) {
+        parent[b] = a;
+      } else {
+        parent[a] = b;
+        a = b;
+      }
     }
   }
-  // Gather components.
-  std::vector<int> root_to_cluster(cell_of.size(), -1);
-  std::vector<Cluster> all;
+  // Sizes first, so only the kept clusters allocate.
+  std::vector<int> size(cell_of.size(), 0);
   for (size_t k = 0; k < cell_of.size(); ++k) {
-    const int root = Find(parent, static_cast<int>(k));
-    int& ci = root_to_cluster[root];
-    if (ci < 0) {
-      ci = static_cast<int>(all.size());
-      all.emplace_back();
-    }
-    all[ci].cells.push_back(cell_of[k]);
+    parent[k] = Find(parent, static_cast<int>(k));
+    ++size[parent[k]];
   }
+  std::vector<int> root_to_cluster(cell_of.size(), -1);
   std::vector<Cluster> kept;
-  for (auto& cl : all) {
-    if (static_cast<int>(cl.cells.size()) < options_.min_points) continue;
-    cl.min_row = rows;
-    cl.min_col = cols;
-    cl.max_row = -1;
-    cl.max_col = -1;
-    for (int i : cl.cells) {
-      const int r = i / cols;
-      const int c = i % cols;
-      cl.min_row = std::min(cl.min_row, r);
-      cl.max_row = std::max(cl.max_row, r);
-      cl.min_col = std::min(cl.min_col, c);
-      cl.max_col = std::max(cl.max_col, c);
+  for (size_t k = 0; k < cell_of.size(); ++k) {
+    if (parent[k] == static_cast<int>(k) && size[k] >= options_.min_points) {
+      root_to_cluster[k] = static_cast<int>(kept.size());
+      kept.emplace_back();
+      kept.back().cells.reserve(size[k]);
+      kept.back().min_row = rows;
+      kept.back().min_col = cols;
+      kept.back().max_row = -1;
+      kept.back().max_col = -1;
     }
-    kept.push_back(std::move(cl));
+  }
+  for (size_t k = 0; k < cell_of.size(); ++k) {
+    const int ci = root_to_cluster[parent[k]];
+    if (ci < 0) continue;
+    Cluster& cl = kept[ci];
+    const int i = cell_of[k];
+    cl.cells.push_back(i);
+    const int r = i / cols;
+    const int c = i % cols;
+    cl.min_row = std::min(cl.min_row, r);
+    cl.max_row = std::max(cl.max_row, r);
+    cl.min_col = std::min(cl.min_col, c);
+    cl.max_col = std::max(cl.max_col, c);
   }
   std::stable_sort(kept.begin(), kept.end(), [](const Cluster& a, const Cluster& b) {
     return a.cells.size() > b.cells.size();

@@ -33,10 +33,9 @@ void DistanceMapOptions::Validate() const {
   RequireOption(max_depth_m > min_depth_m && max_depth_m <= 50.0, kSection, "max_depth_m",
                 "must be above min_depth_m and at most 50", max_depth_m);
   RequireNonNegative(merge_depth_m, kSection, "merge_depth_m");
-  RequireOption((max_height_m - min_height_m) / cell_size_m * 2.0 * lateral_half_width_m /
-                        cell_size_m <
-                    5e7,
-                kSection, "cell_size_m", "gives a grid of more than 5e7 cells", cell_size_m);
+  RequireOption(
+      (max_height_m - min_height_m) / cell_size_m * 2.0 * lateral_half_width_m / cell_size_m < 5e7,
+      kSection, "cell_size_m", "gives a grid of more than 5e7 cells", cell_size_m);
 }
 
 Eigen::Vector3d DistanceMap::Point(int r, int c, double d) const {
@@ -69,11 +68,10 @@ DistanceMap DistanceMapBuilder::Build(const cv::Mat& disparity,
     throw std::invalid_argument("disparity must be 16-bit (1/16 px) or 32-bit float (px)");
   }
   if (disparity.cols != calibration.width || disparity.rows != calibration.height) {
-    throw std::invalid_argument("disparity size " + std::to_string(disparity.cols) + "x" +
-                                std::to_string(disparity.rows) +
-                                " differs from the calibration's " +
-                                std::to_string(calibration.width) + "x" +
-                                std::to_string(calibration.height));
+    throw std::invalid_argument(
+        "disparity size " + std::to_string(disparity.cols) + "x" + std::to_string(disparity.rows) +
+        " differs from the calibration's " + std::to_string(calibration.width) + "x" +
+        std::to_string(calibration.height));
   }
   const auto& o = options_;
   DistanceMap map;
@@ -97,34 +95,51 @@ DistanceMap DistanceMapBuilder::Build(const cv::Mat& disparity,
   const double st = std::sin(mount.tilt_rad);
   const double inv_cell = 1.0 / o.cell_size_m;
   const float merge = static_cast<float>(o.merge_depth_m);
-  const bool fixed16 = disparity.type() != CV_32FC1;
-  const double scale = fixed16 ? 1.0 / 16.0 : 1.0;
+  // Per column: left/Z; per row: forward/Z and drop/Z, so each pixel costs a depth and three
+  // multiplications. Fixed-point disparities take their depth from a table.
+  std::vector<double> lateral_per_z(disparity.cols);
+  for (int u = 0; u < disparity.cols; ++u) {
+    lateral_per_z[u] = -(u - calibration.cx) / calibration.fx;
+  }
+  std::vector<double> z_of_fixed;
+  if (disparity.type() != CV_32FC1) {
+    double max_fixed = 0.0;
+    cv::minMaxLoc(disparity, nullptr, &max_fixed);
+    z_of_fixed.resize(static_cast<size_t>(std::max(0.0, max_fixed)) + 1, 0.0);
+    for (size_t k = 1; k < z_of_fixed.size(); ++k) {
+      const double d = k / 16.0 + calibration.cx_offset;
+      z_of_fixed[k] = d > 0.0 ? fb / d : 0.0;
+    }
+  }
+  const double row0 = (mount.height_m - o.min_height_m) * inv_cell;  // row coordinate at up = h
+  const double col0 = -map.min_lateral * inv_cell;
   for (int v = 0; v < disparity.rows; ++v) {
     const double yn = (v - calibration.cy) / calibration.fy;  // Y / Z
+    const double forward_per_z = ct - yn * st;
+    const double drop_per_z = (st + yn * ct) * inv_cell;  // [cells / m] below the camera
     const auto* row16 = disparity.ptr<int16_t>(v);
     const auto* row16u = disparity.ptr<uint16_t>(v);
     const auto* row32 = disparity.ptr<float>(v);
     for (int u = 0; u < disparity.cols; ++u) {
-      double d = 0.0;
-      if (disparity.type() == CV_16SC1) {
-        d = row16[u];
-      } else if (disparity.type() == CV_16UC1) {
-        d = row16u[u];
+      double z = 0.0;
+      if (disparity.type() == CV_32FC1) {
+        const double d = row32[u] + calibration.cx_offset;
+        if (!(row32[u] > 0.0F) || !(d > 0.0)) continue;
+        z = fb / d;
       } else {
-        d = row32[u];
+        const int k = disparity.type() == CV_16SC1 ? row16[u] : row16u[u];
+        if (k <= 0) continue;
+        z = z_of_fixed[k];
+        if (z <= 0.0) continue;
       }
-      if (!(d > 0.0)) continue;
-      d = d * scale + calibration.cx_offset;
-      if (!(d > 0.0)) continue;
-      const double z = fb / d;
-      const double x = (u - calibration.cx) / calibration.fx * z;
-      const double y = yn * z;
-      const double forward = z * ct - y * st;
-      const double up = mount.height_m - z * st - y * ct;
+      const double forward = z * forward_per_z;
       if (forward < o.min_depth_m || forward > o.max_depth_m) continue;
-      const int r = static_cast<int>(std::floor((up - o.min_height_m) * inv_cell));
-      const int c = static_cast<int>(std::floor((-x - map.min_lateral) * inv_cell));
-      if (r < 0 || r >= map.rows || c < 0 || c >= map.cols) continue;
+      const double rf = row0 - z * drop_per_z;
+      const double cf = col0 + z * lateral_per_z[u] * inv_cell;
+      if (rf < 0.0 || cf < 0.0) continue;
+      const int r = static_cast<int>(rf);
+      const int c = static_cast<int>(cf);
+      if (r >= map.rows || c >= map.cols) continue;
       const size_t i = static_cast<size_t>(r) * map.cols + c;
       const auto f = static_cast<float>(forward);
       float& cell = map.depth[i];

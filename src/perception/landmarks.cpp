@@ -131,10 +131,11 @@ std::vector<Eigen::Vector2d> LandmarkFinder::Slice(const DistanceMap& map, const
   const int r0 = cluster.min_row;
   const int n_rows = static_cast<int>(row_start.size()) - 1;
   const double h = options_.slice_half_height_m;
-  const int lo = std::max(
-      0, static_cast<int>(std::ceil((height - h - map.min_height) / map.cell - 0.5)) - r0);
-  const int hi = std::min(
-      n_rows - 1, static_cast<int>(std::floor((height + h - map.min_height) / map.cell - 0.5)) - r0);
+  const int lo =
+      std::max(0, static_cast<int>(std::ceil((height - h - map.min_height) / map.cell - 0.5)) - r0);
+  const int hi =
+      std::min(n_rows - 1,
+               static_cast<int>(std::floor((height + h - map.min_height) / map.cell - 0.5)) - r0);
   const int width = cluster.max_col - cluster.min_col + 1;
   std::vector<double> sum(width, 0.0);
   std::vector<int> count(width, 0);

@@ -25,8 +25,8 @@ void DrawPerson(cv::Mat& img, const View& view, const DetectedPerson& p, const H
   // The major axis at angle theta in the robot frame is at -(theta) - 90 deg in the picture
   // (x up, y left), measured by cv::ellipse clockwise from the picture's +u axis.
   const double angle_deg = -(p.ellipse_theta * 180.0 / M_PI) - 90.0;
-  cv::ellipse(img, c, cv::Size(view.Len(shape.ellipse_a_m), view.Len(shape.ellipse_b_m)),
-              angle_deg, 0, 360, colour, thickness, cv::LINE_AA);
+  cv::ellipse(img, c, cv::Size(view.Len(shape.ellipse_a_m), view.Len(shape.ellipse_b_m)), angle_deg,
+              0, 360, colour, thickness, cv::LINE_AA);
   cv::circle(img, view.Px(p.head_x, p.head_y), view.Len(shape.head_radius_m), colour, thickness,
              cv::LINE_AA);
   const cv::Point2d tip = view.Px(p.x + 0.4 * std::cos(p.facing), p.y + 0.4 * std::sin(p.facing));

@@ -1,7 +1,9 @@
 #include "stand_in_line/perception/smoothing.h"
 
 #include <cmath>
+#include <cstdint>
 #include <utility>
+#include <vector>
 
 namespace stand_in_line::perception {
 namespace {
@@ -22,9 +24,7 @@ void SmoothingOptions::Validate() const {
   RequireInRange(max_gap_m, 0.0, 2.0, kSection, "max_gap_m");
 }
 
-Smoother::Smoother(SmoothingOptions options) : options_(std::move(options)) {
-  options_.Validate();
-}
+Smoother::Smoother(SmoothingOptions options) : options_(std::move(options)) { options_.Validate(); }
 
 DistanceMap Smoother::Smooth(const DistanceMap& in) const {
   DistanceMap out = in;
@@ -34,10 +34,21 @@ DistanceMap Smoother::Smooth(const DistanceMap& in) const {
   const auto usable = [range](float d) { return d > 0.0F && d <= range; };
   // Opposite pairs as (dr, dc) of one side; the other side is (-dr, -dc).
   constexpr int kPairs[4][2] = {{0, 1}, {1, 0}, {1, 1}, {1, -1}};
+  // Most columns of the grid are empty (people are narrow): only visit columns with data in
+  // them or next to them.
+  std::vector<uint8_t> column_used(cols, 0);
+  for (int r = 0; r < in.rows; ++r) {
+    const float* row = &in.depth[static_cast<size_t>(r) * cols];
+    for (int c = 0; c < cols; ++c) column_used[c] |= static_cast<uint8_t>(row[c] > 0.0F);
+  }
+  std::vector<int> visit;
+  for (int c = 1; c + 1 < cols; ++c) {
+    if (column_used[c - 1] | column_used[c] | column_used[c + 1]) visit.push_back(c);
+  }
   for (int r = 1; r + 1 < in.rows; ++r) {
     const float* row = &in.depth[static_cast<size_t>(r) * cols];
     float* out_row = &out.depth[static_cast<size_t>(r) * cols];
-    for (int c = 1; c + 1 < cols; ++c) {
+    for (const int c : visit) {
       const float d = row[c];
       if (d > 0.0F) {
         if (d > range) continue;

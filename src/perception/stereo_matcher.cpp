@@ -1,5 +1,7 @@
 #include "stand_in_line/perception/stereo_matcher.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -28,6 +30,51 @@ cv::Mat ToGrey(const cv::Mat& image, const char* which) {
 }
 }  // namespace
 
+void RefineDisparity(const cv::Mat& left, const cv::Mat& right, int window, int iterations,
+                     cv::Mat* disparity) {
+  CV_Assert(left.type() == CV_8UC1 && right.type() == CV_8UC1 && left.size() == right.size());
+  CV_Assert(disparity->type() == CV_16SC1 && disparity->size() == left.size());
+  cv::Mat l;
+  cv::Mat r;
+  cv::Mat gx;
+  left.convertTo(l, CV_32F);
+  right.convertTo(r, CV_32F);
+  cv::Sobel(r, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);  // d(right)/dx [grey/px]
+  const int h = window / 2;
+  const int w = l.cols;
+  for (int y = h; y < l.rows - h; ++y) {
+    auto* drow = disparity->ptr<int16_t>(y);
+    for (int x = h; x < w - h; ++x) {
+      if (drow[x] <= 0) continue;
+      const double d0 = drow[x] / 16.0;
+      double d = d0;
+      for (int it = 0; it < iterations; ++it) {
+        // Find delta with L(x) = R(x - d - delta) ~ R(x - d) - G delta, least squares.
+        double ge = 0.0;
+        double gg = 0.0;
+        for (int dy = -h; dy <= h; ++dy) {
+          const float* lr = l.ptr<float>(y + dy);
+          const float* rr = r.ptr<float>(y + dy);
+          const float* gr = gx.ptr<float>(y + dy);
+          for (int dx = -h; dx <= h; ++dx) {
+            const double xr = x + dx - d;
+            const int i0 = static_cast<int>(std::floor(xr));
+            if (i0 < 0 || i0 + 1 >= w) continue;
+            const double a = xr - i0;
+            const double ir = (1.0 - a) * rr[i0] + a * rr[i0 + 1];
+            const double g = (1.0 - a) * gr[i0] + a * gr[i0 + 1];
+            ge += g * (lr[x + dx] - ir);
+            gg += g * g;
+          }
+        }
+        if (gg < 1e-6) break;
+        d = std::clamp(d - ge / gg, d0 - 1.0, d0 + 1.0);
+      }
+      drow[x] = static_cast<int16_t>(std::lround(d * 16.0));
+    }
+  }
+}
+
 StereoMatcherOptions StereoMatcherOptions::Load(OptionReader& reader) {
   StereoMatcherOptions o;
   reader.Get("algorithm", &o.algorithm);
@@ -40,6 +87,10 @@ StereoMatcherOptions StereoMatcherOptions::Load(OptionReader& reader) {
   reader.Get("disp12_max_diff", &o.disp12_max_diff);
   reader.Get("pre_filter_cap", &o.pre_filter_cap);
   reader.Get("sgbm_mode", &o.sgbm_mode);
+  reader.Get("texture_threshold", &o.texture_threshold);
+  reader.Get("texture_window", &o.texture_window);
+  reader.Get("refine_iterations", &o.refine_iterations);
+  reader.Get("refine_window", &o.refine_window);
   reader.Finish();
   o.Validate();
   return o;
@@ -57,8 +108,8 @@ void StereoMatcherOptions::Validate() const {
   RequireOption(num_disparities > 0 && num_disparities % 16 == 0 && num_disparities <= 512,
                 kSection, "num_disparities", "must be a positive multiple of 16, at most 512",
                 num_disparities);
-  RequireOption(block_size % 2 == 1 && block_size >= 1 && block_size <= 51, kSection,
-                "block_size", "must be odd, in [1, 51]", block_size);
+  RequireOption(block_size % 2 == 1 && block_size >= 1 && block_size <= 51, kSection, "block_size",
+                "must be odd, in [1, 51]", block_size);
   if (algorithm == "bm") {
     RequireOption(block_size >= 5, kSection, "block_size", "must be >= 5 for bm", block_size);
   }
@@ -66,6 +117,12 @@ void StereoMatcherOptions::Validate() const {
   RequireNonNegative(speckle_window_size, kSection, "speckle_window_size");
   RequireNonNegative(speckle_range, kSection, "speckle_range");
   RequireInRange(pre_filter_cap, 1, 63, kSection, "pre_filter_cap");
+  RequireInRange(texture_threshold, 0.0, 128.0, kSection, "texture_threshold");
+  RequireOption(texture_window % 2 == 1 && texture_window >= 3 && texture_window <= 51, kSection,
+                "texture_window", "must be odd, in [3, 51]", texture_window);
+  RequireInRange(refine_iterations, 0, 10, kSection, "refine_iterations");
+  RequireOption(refine_window % 2 == 1 && refine_window >= 3 && refine_window <= 31, kSection,
+                "refine_window", "must be odd, in [3, 31]", refine_window);
 }
 
 StereoMatcher::StereoMatcher(StereoMatcherOptions options) : options_(std::move(options)) {
@@ -98,11 +155,26 @@ cv::Mat StereoMatcher::Compute(const cv::Mat& left, const cv::Mat& right) const 
     const int mode = o.sgbm_mode == "hh"     ? cv::StereoSGBM::MODE_HH
                      : o.sgbm_mode == "3way" ? cv::StereoSGBM::MODE_SGBM_3WAY
                                              : cv::StereoSGBM::MODE_SGBM;
-    auto sgbm = cv::StereoSGBM::create(o.min_disparity, o.num_disparities, o.block_size, 8 * area,
-                                       32 * area, o.disp12_max_diff, o.pre_filter_cap,
-                                       o.uniqueness_ratio, o.speckle_window_size, o.speckle_range,
-                                       mode);
+    auto sgbm = cv::StereoSGBM::create(
+        o.min_disparity, o.num_disparities, o.block_size, 8 * area, 32 * area, o.disp12_max_diff,
+        o.pre_filter_cap, o.uniqueness_ratio, o.speckle_window_size, o.speckle_range, mode);
     sgbm->compute(l, r, disparity);
+  }
+  if (o.refine_iterations > 0) {
+    RefineDisparity(l, r, o.refine_window, o.refine_iterations, &disparity);
+  }
+  if (o.texture_threshold > 0.0) {
+    // Local variance E[I^2] - E[I]^2 over the window.
+    cv::Mat f;
+    l.convertTo(f, CV_32F);
+    cv::Mat mean;
+    cv::Mat mean_sq;
+    const cv::Size window(o.texture_window, o.texture_window);
+    cv::boxFilter(f, mean, CV_32F, window);
+    cv::boxFilter(f.mul(f), mean_sq, CV_32F, window);
+    const cv::Mat variance = mean_sq - mean.mul(mean);
+    const cv::Mat blank = variance < static_cast<float>(o.texture_threshold * o.texture_threshold);
+    disparity.setTo(cv::Scalar((o.min_disparity - 1) * 16), blank);
   }
   return disparity;
 }

@@ -26,8 +26,8 @@ void Fill(DistanceMap* m, int r0, int r1, int c0, int c1, float depth) {
 
 TEST(Clustering, TwoPeopleInOneMapGiveTwoClusters) {
   auto m = Blank(180, 200);
-  Fill(&m, 0, 170, 20, 60, 2.0F);    // person at 2 m
-  Fill(&m, 0, 160, 90, 130, 3.0F);   // person at 3 m
+  Fill(&m, 0, 170, 20, 60, 2.0F);      // person at 2 m
+  Fill(&m, 0, 160, 90, 130, 3.0F);     // person at 3 m
   Fill(&m, 100, 110, 150, 153, 2.5F);  // 30 cells of noise
   ClusteringOptions o;
   o.min_points = 100;

@@ -31,8 +31,7 @@ TEST(Orientation, FacingIsInMinusPiToPi) {
     const double theta = k * M_PI / 24;
     const Eigen::Vector2d minor(std::cos(theta + M_PI_2), std::sin(theta + M_PI_2));
     for (double s : {-1.0, 1.0}) {
-      const auto o = est.Estimate(theta, {2, 0}, Eigen::Vector2d(2, 0) + 0.05 * s * minor,
-                                  kCamera);
+      const auto o = est.Estimate(theta, {2, 0}, Eigen::Vector2d(2, 0) + 0.05 * s * minor, kCamera);
       EXPECT_GT(o.facing, -M_PI);
       EXPECT_LE(o.facing, M_PI);
       EXPECT_NEAR(std::cos(o.facing), s * minor.x(), 1e-9);

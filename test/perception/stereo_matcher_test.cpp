@@ -63,9 +63,9 @@ TEST(StereoMatcher, BadImagesThrow) {
   cv::Mat wide16;
   left.convertTo(wide16, CV_16U);
   EXPECT_THROW(m.Compute(wide16, right), std::invalid_argument);
-  EXPECT_THROW(m.Compute(left(cv::Rect(0, 0, 60, 240)).clone(),
-                         right(cv::Rect(0, 0, 60, 240)).clone()),
-               std::invalid_argument);
+  EXPECT_THROW(
+      m.Compute(left(cv::Rect(0, 0, 60, 240)).clone(), right(cv::Rect(0, 0, 60, 240)).clone()),
+      std::invalid_argument);
 }
 
 TEST(StereoMatcherOptions, ValidationNamesTheKey) {

@@ -14,8 +14,8 @@ struct CameraInfo {
   int width = 0;   // [px]
   int height = 0;  // [px]
   std::string distortion_model = "plumb_bob";
-  std::vector<double> K = std::vector<double>(9, 0.0);  // 3x3 camera matrix
-  std::vector<double> D;                                // distortion coefficients
+  std::vector<double> K = std::vector<double>(9, 0.0);   // 3x3 camera matrix
+  std::vector<double> D;                                 // distortion coefficients
   std::vector<double> R = {1, 0, 0, 0, 1, 0, 0, 0, 1};   // 3x3 rectification
   std::vector<double> P = std::vector<double>(12, 0.0);  // 3x4 projection (rectified)
 };
@@ -52,7 +52,7 @@ struct StereoCalibration {
 // camera's optical centre: x forward (the robot's forward, unaffected by pan), y left, z up
 // (REP-103).
 struct CameraMount {
-  double height_m = 1.2;  // [m] optical centre above the floor
+  double height_m = 1.4;  // [m] optical centre above the floor (Xavier's head, roughly)
   double pan_rad = 0.0;   // [rad] about +z, positive = looking left
   double tilt_rad = 0.0;  // [rad] positive = looking down
 };

@@ -42,11 +42,11 @@ struct DistanceMapOptions {
 struct DistanceMap {
   int rows = 0;
   int cols = 0;
-  double cell = 0.01;          // [m]
-  double min_height = 0.0;     // [m]
-  double min_lateral = 0.0;    // [m]
-  double pan = 0.0;            // [rad] view frame -> robot frame rotation about z
-  std::vector<float> depth;    // [m] row-major, rows*cols, 0 = empty
+  double cell = 0.01;        // [m]
+  double min_height = 0.0;   // [m]
+  double min_lateral = 0.0;  // [m]
+  double pan = 0.0;          // [rad] view frame -> robot frame rotation about z
+  std::vector<float> depth;  // [m] row-major, rows*cols, 0 = empty
 
   float& at(int r, int c) { return depth[static_cast<size_t>(r) * cols + c]; }
   float at(int r, int c) const { return depth[static_cast<size_t>(r) * cols + c]; }

@@ -31,8 +31,8 @@ struct HoughOptions {
   // [m] head radius at nose height: head breadth ~0.15 m, length ~0.19 m -> 0.085; hair adds
   // about 5 mm.
   double head_radius_m = 0.09;
-  int planes = 12;             // paper: 12 planes of theta_e, 180 deg / 12 = 15 deg steps
-  double grid_cell_m = 0.01;   // [m] paper: 1 cm xe-ye grid
+  int planes = 12;            // paper: 12 planes of theta_e, 180 deg / 12 = 15 deg steps
+  double grid_cell_m = 0.01;  // [m] paper: 1 cm xe-ye grid
   // [m] half width of the widened rim. Per-point stereo noise of the default head is ~1 cm at
   // 2 m and ~4 cm at 4 m; girth varies by +-2 cm across adults. 3 cm covers both at mid range.
   double rim_half_width_m = 0.03;
@@ -52,7 +52,7 @@ struct HoughOptions {
 
 struct EllipseFit {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // [m] robot frame
-  double theta = 0.0;  // [rad] major-axis direction, in [0, pi)
+  double theta = 0.0;                                // [rad] major-axis direction, in [0, pi)
   int plane = 0;       // index of the winning plane (theta_e = plane * 180/planes deg)
   double score = 0.0;  // peak height: sum of rim weights
 };

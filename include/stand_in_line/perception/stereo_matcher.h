@@ -25,10 +25,27 @@ struct StereoMatcherOptions {
   int disp12_max_diff = 1;        // [px] left-right check
   int pre_filter_cap = 31;
   std::string sgbm_mode = "sgbm";  // "sgbm", "hh" (full 8-path) or "3way"
+  // [grey levels] pixels whose left-image standard deviation over a texture_window square is
+  // below this are invalidated: matchers invent disparities on blank surfaces (a dark sky, a
+  // plain wall), and those stick to the outline of people. SVS, the paper's engine, has the same
+  // "texture filter". 0 turns it off.
+  double texture_threshold = 2.5;
+  int texture_window = 7;  // [px] odd
+  // Sub-pixel refinement: OpenCV's matchers interpolate the matching cost, which pulls
+  // disparities towards whole pixels ("pixel locking": -0.2..+0.2 px, a 4 cm depth bias at 4 m
+  // for the default head). Each valid disparity is refined by Gauss-Newton steps on the
+  // intensity difference over a refine_window square (1-D Lucas-Kanade along the row), by at
+  // most 1 px. 0 iterations turn it off.
+  int refine_iterations = 2;
+  int refine_window = 5;  // [px] odd
 
   static StereoMatcherOptions Load(OptionReader& reader);
   void Validate() const;  // throws OptionError naming the key
 };
+
+// The sub-pixel refinement above, on its own: refines `disparity` (CV_16S, 1/16 px) in place.
+void RefineDisparity(const cv::Mat& left, const cv::Mat& right, int window, int iterations,
+                     cv::Mat* disparity);
 
 class StereoMatcher {
  public:

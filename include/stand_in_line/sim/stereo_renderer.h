@@ -1,0 +1,73 @@
+#pragma once
+
+// Renders the rectified greyscale stereo pair a scene's cameras see, one ray per pixel through an
+// ideal pinhole pair: the left camera's optical centre at (0, 0, mount.height_m) in the scene
+// frame, the right camera `baseline` to its right along the image x axis, both turned by the
+// mount's pan (about +z) and tilt (positive = down). Pixel (u, v) of either camera looks along
+// ((u - cx) / fx, (v - cy) / fy, 1) in its optical frame (x right, y down, z forward), so a point
+// at depth Z [m] appears fx * baseline / Z pixels further left in the right image.
+//
+// Shading = albedo(material, solid texture at the hit point) * (ambient + diffuse * visibility)
+// + Gaussian noise. The texture is a function of the 3D point on the surface (person frame for
+// people, scene frame otherwise), so both cameras see the same pattern. Texture strength follows
+// the paper's observations (Sec. 5): clothes strongly textured, faces medium, hair (the back of
+// the head) and hats weak; a hat brim shades the face darker and flatter. Harsh lighting: a low,
+// strong light with hard shadows, specular highlights and saturated glare patches.
+
+#include <cstdint>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "stand_in_line/perception/camera.h"
+#include "stand_in_line/sim/scene.h"
+#include "stand_in_line/sim/world.h"
+
+namespace stand_in_line::sim {
+
+struct RenderOptions {
+  Lighting lighting = Lighting::kNormal;
+  uint32_t seed = 1;          // texture and noise seed; equal seeds give identical images
+  double noise_stddev = 2.0;  // [grey levels]
+  double max_range_m = 40.0;  // [m] rays end here; nothing hit = background
+  bool parallel = true;       // render the two eyes in two threads (identical output)
+  int supersampling = 2;      // n x n rays per pixel, averaged (anti-aliasing); 1 = point sampling
+};
+
+struct StereoImages {
+  cv::Mat left;   // CV_8UC1
+  cv::Mat right;  // CV_8UC1
+};
+
+enum class Eye { kLeft, kRight };
+
+class StereoRenderer {
+ public:
+  // Throws std::invalid_argument for a calibration without positive size, focal length and
+  // baseline.
+  StereoRenderer(const perception::StereoCalibration& calibration,
+                 const perception::CameraMount& mount, const RenderOptions& options);
+  // The scene's camera, lighting, seed and noise.
+  explicit StereoRenderer(const Scene& scene);
+
+  StereoImages Render(const World& world) const;
+  cv::Mat RenderEye(const World& world, Eye eye) const;
+
+  // Pose of an eye's optical frame (x right, y down, z forward) in the scene frame.
+  Eigen::Isometry3d EyePose(Eye eye) const;
+  // Pixel (u, v) where scene point `p` [m] appears in `eye`; z() = depth [m] (<= 0: behind).
+  Eigen::Vector3d Project(const Eigen::Vector3d& p, Eye eye) const;
+
+  const perception::StereoCalibration& Calibration() const { return calibration_; }
+
+ private:
+  void RenderRows(const World& world, Eye eye, int row_begin, int row_end, cv::Mat* image) const;
+  double Shade(const World& world, const Eigen::Vector3d& origin,
+               const Eigen::Vector3d& direction) const;
+
+  perception::StereoCalibration calibration_;
+  perception::CameraMount mount_;
+  RenderOptions options_;
+};
+
+}  // namespace stand_in_line::sim

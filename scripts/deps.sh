@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Installs the Debian packages the package needs. package.xml is the one list of dependencies:
+# each of its keys maps to Debian packages below, and an unmapped key is an error. Idempotent:
+# apt runs only when something is missing.
+#   scripts/deps.sh          install what is missing
+#   scripts/deps.sh --check  only check that package.xml and the map agree (used by the tests)
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+
+declare -A APT=(
+  [catkin]="catkin python3-catkin-pkg"
+  [eigen]="libeigen3-dev"
+  [libopencv-dev]="libopencv-dev"
+  [yaml-cpp]="libyaml-cpp-dev"
+  [nlohmann-json3-dev]="nlohmann-json3-dev"
+  [bullet]="libbullet-dev"
+  [gtest]="libgtest-dev googletest"
+  [benchmark]="libbenchmark-dev"
+  [libpcl-all-dev]="libpcl-dev"
+  [clang-format]="clang-format"
+  [imagemagick]="imagemagick"
+)
+# The toolchain itself, which package.xml does not name.
+TOOLCHAIN="cmake make g++ pkg-config"
+
+keys=$(sed -n 's/.*<\(buildtool_depend\|depend\|build_depend\|exec_depend\|test_depend\)>\([^<]*\)<.*/\2/p' \
+  "${SIL_ROOT}/package.xml" | sort -u)
+missing_map=()
+packages="${TOOLCHAIN}"
+for key in ${keys}; do
+  if [[ -z "${APT[${key}]+x}" ]]; then missing_map+=("${key}"); else packages+=" ${APT[${key}]}"; fi
+done
+if ((${#missing_map[@]})); then
+  echo "deps.sh: package.xml keys without a Debian package in scripts/deps.sh: ${missing_map[*]}" >&2
+  exit 1
+fi
+for key in "${!APT[@]}"; do
+  if ! grep -qx "${key}" <<<"${keys}"; then
+    echo "deps.sh: '${key}' is mapped in scripts/deps.sh but not declared in package.xml" >&2
+    exit 1
+  fi
+done
+[[ "${1:-}" == "--check" ]] && { echo "deps.sh: package.xml and the apt map agree"; exit 0; }
+
+need=()
+for p in ${packages}; do
+  dpkg-query -W -f='${Status}' "${p}" 2>/dev/null | grep -q "install ok installed" || need+=("${p}")
+done
+if ((${#need[@]})); then
+  echo "deps.sh: installing ${need[*]}"
+  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+  ${SUDO} apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive ${SUDO} apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
+fi

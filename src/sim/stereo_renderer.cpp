@@ -1,0 +1,257 @@
+#include "stand_in_line/sim/stereo_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace stand_in_line::sim {
+namespace {
+
+// ---- solid texture: multi-octave value noise on a hashed integer lattice --------------------
+
+uint32_t Hash(uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+
+uint32_t Hash(int64_t ix, int64_t iy, int64_t iz, uint32_t seed) {
+  uint32_t h = Hash(seed ^ 0x9e3779b9U);
+  h = Hash(h ^ static_cast<uint32_t>(ix));
+  h = Hash(h ^ static_cast<uint32_t>(iy));
+  return Hash(h ^ static_cast<uint32_t>(iz));
+}
+
+// Lattice value in [-1, 1].
+double LatticeValue(int64_t ix, int64_t iy, int64_t iz, uint32_t seed) {
+  return Hash(ix, iy, iz, seed) * (2.0 / 4294967295.0) - 1.0;
+}
+
+// Smoothly interpolated value noise in [-1, 1] with unit lattice spacing.
+double ValueNoise(const Eigen::Vector3d& p, uint32_t seed) {
+  const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z());
+  const auto ix = static_cast<int64_t>(fx), iy = static_cast<int64_t>(fy),
+             iz = static_cast<int64_t>(fz);
+  const auto smooth = [](double t) { return t * t * (3.0 - 2.0 * t); };
+  const double tx = smooth(p.x() - fx), ty = smooth(p.y() - fy), tz = smooth(p.z() - fz);
+  double c[2][2];
+  for (int dz = 0; dz < 2; ++dz) {
+    for (int dy = 0; dy < 2; ++dy) {
+      const double a = LatticeValue(ix, iy + dy, iz + dz, seed);
+      const double b = LatticeValue(ix + 1, iy + dy, iz + dz, seed);
+      c[dz][dy] = a + (b - a) * tx;
+    }
+  }
+  const double y0 = c[0][0] + (c[0][1] - c[0][0]) * ty;
+  const double y1 = c[1][0] + (c[1][1] - c[1][0]) * ty;
+  return y0 + (y1 - y0) * tz;
+}
+
+// Fractal sum of `octaves` value-noise octaves, the first with `frequency` [1/m], each next one
+// at twice the frequency and `gain` times the amplitude; in [-1, 1], standard deviation ~0.3.
+double Fbm(const Eigen::Vector3d& p, double frequency, int octaves, uint32_t seed,
+           double gain = 0.55) {
+  double sum = 0.0, norm = 0.0, amplitude = 1.0;
+  for (int k = 0; k < octaves; ++k) {
+    sum += amplitude * ValueNoise(p * frequency, seed + 7919U * static_cast<uint32_t>(k));
+    norm += amplitude;
+    amplitude *= gain;
+    frequency *= 2.03;  // not exactly 2, so octave lattices do not line up
+  }
+  return sum / norm;
+}
+
+// ---- lighting ------------------------------------------------------------------------------
+
+struct Light {
+  Eigen::Vector3d direction;  // unit, from a surface towards the light, scene frame
+  double ambient;
+  double diffuse;
+  double shadow_visibility;  // fraction of the diffuse light left in a shadow
+  bool specular_and_glare;
+};
+
+Light MakeLight(Lighting lighting) {
+  if (lighting == Lighting::kHarsh) {
+    // A low sun through a window on the robot's right: hard shadows, highlights, glare.
+    return {Eigen::Vector3d(-0.25, -0.8, 0.5).normalized(), 0.10, 1.35, 0.0, true};
+  }
+  // Soft ceiling light, slightly towards the robot.
+  return {Eigen::Vector3d(-0.35, 0.15, 1.0).normalized(), 0.50, 0.50, 0.35, false};
+}
+
+constexpr double kBackground = 0.12;  // value where nothing is hit
+constexpr double kGreyScale = 230.0;  // grey level of value 1 (values above 1 saturate)
+
+// Albedo and specular strength of a hit; `texture_scale` < 1 flattens the texture (shaded face).
+double Albedo(const RayHit& hit, uint32_t seed, double texture_scale, double* specular) {
+  const uint32_t person_seed = Hash(seed + 0x51ed27U * static_cast<uint32_t>(hit.person + 2));
+  const Eigen::Vector3d& lp = hit.local_point;  // moves with the person
+  switch (hit.material) {
+    case Material::kCloth: {
+      // Strong texture; each person's clothes have their own brightness.
+      const double base = 0.30 + 0.35 * (Hash(person_seed) / 4294967295.0);
+      *specular = 0.25;
+      return base * (1.0 + 1.4 * texture_scale * Fbm(lp, 18.0, 4, person_seed, 0.8));
+    }
+    case Material::kSkin:
+      *specular = 0.8;
+      return 0.58 * (1.0 + 0.55 * texture_scale * Fbm(lp, 30.0, 3, person_seed + 1));
+    case Material::kHair:
+      // Weak texture: the back of the head gives poor stereo (paper Sec. 5).
+      *specular = 0.3;
+      return 0.17 * (1.0 + 0.35 * texture_scale * Fbm(lp, 45.0, 2, person_seed + 2));
+    case Material::kHat:
+      *specular = 0.4;
+      return 0.30 * (1.0 + 0.20 * texture_scale * Fbm(lp, 25.0, 2, person_seed + 3));
+    case Material::kBox:
+      *specular = 1.0;
+      return 0.50 * (1.0 + 0.9 * texture_scale * Fbm(hit.point, 5.0, 5, seed + 4));
+    case Material::kFloor:
+      *specular = 1.2;
+      return 0.40 * (1.0 + 1.0 * texture_scale * Fbm(hit.point, 3.0, 5, seed + 5));
+  }
+  *specular = 0.0;
+  return 0.5;
+}
+
+}  // namespace
+
+StereoRenderer::StereoRenderer(const perception::StereoCalibration& calibration,
+                               const perception::CameraMount& mount, const RenderOptions& options)
+    : calibration_(calibration), mount_(mount), options_(options) {
+  if (calibration_.width <= 0 || calibration_.height <= 0 || !(calibration_.fx > 0.0) ||
+      !(calibration_.fy > 0.0) || !(calibration_.baseline > 0.0)) {
+    throw std::invalid_argument("stereo renderer: calibration needs size, fx, fy, baseline > 0");
+  }
+  if (options_.supersampling < 1 || options_.supersampling > 8) {
+    throw std::invalid_argument("stereo renderer: supersampling must be in [1, 8]");
+  }
+}
+
+StereoRenderer::StereoRenderer(const Scene& scene)
+    : StereoRenderer(scene.Calibration(), scene.Mount(),
+                     RenderOptions{scene.lighting, scene.seed, scene.noise_stddev, 40.0, true}) {}
+
+Eigen::Isometry3d StereoRenderer::EyePose(Eye eye) const {
+  // Optical axes in the scene frame at zero pan and tilt: x right = -y, y down = -z, z = +x.
+  Eigen::Matrix3d optical;
+  optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(mount_.pan_rad, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(mount_.tilt_rad, Eigen::Vector3d::UnitY()))
+                                .toRotationMatrix() *
+                            optical;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = r;
+  pose.translation() = Eigen::Vector3d(0.0, 0.0, mount_.height_m);
+  if (eye == Eye::kRight) pose.translation() += r.col(0) * calibration_.baseline;
+  return pose;
+}
+
+Eigen::Vector3d StereoRenderer::Project(const Eigen::Vector3d& p, Eye eye) const {
+  const Eigen::Vector3d q = EyePose(eye).inverse() * p;
+  const double cx = calibration_.cx - (eye == Eye::kRight ? calibration_.cx_offset : 0.0);
+  return {calibration_.fx * q.x() / q.z() + cx, calibration_.fy * q.y() / q.z() + calibration_.cy,
+          q.z()};
+}
+
+double StereoRenderer::Shade(const World& world, const Eigen::Vector3d& origin,
+                             const Eigen::Vector3d& direction) const {
+  const auto hit = world.RayCast(origin, origin + direction * options_.max_range_m);
+  if (!hit) return kBackground;
+  const Light light = MakeLight(options_.lighting);
+  const double lambert = std::max(0.0, hit->normal.dot(light.direction));
+  double visibility = 1.0;
+  double texture_scale = 1.0;
+  double darken = 1.0;
+  if (lambert > 0.0 || hit->material == Material::kSkin) {
+    const Eigen::Vector3d start = hit->point + hit->normal * 1e-3;
+    const auto blocker = world.RayCast(start, start + light.direction * 20.0);
+    if (blocker) {
+      visibility = light.shadow_visibility;
+      // A hat brim over the face: dark and flat (paper Sec. 5).
+      if (hit->material == Material::kSkin && blocker->material == Material::kHat &&
+          blocker->person == hit->person) {
+        darken = 0.5;
+        texture_scale = 0.3;
+      }
+    }
+  }
+  double specular = 0.0;
+  const double albedo =
+      std::clamp(Albedo(*hit, options_.seed, texture_scale, &specular), 0.02, 1.0);
+  double value = darken * albedo * (light.ambient + light.diffuse * lambert * visibility);
+  if (light.specular_and_glare && visibility > 0.0 && lambert > 0.0) {
+    const Eigen::Vector3d half = (light.direction - direction).normalized();
+    value += specular * 0.6 * std::pow(std::max(0.0, hit->normal.dot(half)), 40.0);
+    if (hit->material == Material::kFloor || hit->material == Material::kBox) {
+      // Glare: reflections of the window, saturating whole patches of the surface.
+      const double g = Fbm(hit->point, 0.7, 2, options_.seed + 99);
+      if (g > 0.15) value += 8.0 * (g - 0.15);
+    }
+  }
+  return value;
+}
+
+void StereoRenderer::RenderRows(const World& world, Eye eye, int row_begin, int row_end,
+                                cv::Mat* image) const {
+  const Eigen::Isometry3d pose = EyePose(eye);
+  const Eigen::Vector3d origin = pose.translation();
+  const double cx = calibration_.cx - (eye == Eye::kRight ? calibration_.cx_offset : 0.0);
+  for (int v = row_begin; v < row_end; ++v) {
+    // Noise per (seed, eye, row): the same image whichever thread renders it.
+    std::seed_seq seq{options_.seed, static_cast<uint32_t>(eye), static_cast<uint32_t>(v)};
+    std::mt19937 rng(seq);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    auto* row = image->ptr<uint8_t>(v);
+    const int n = options_.supersampling;
+    for (int u = 0; u < calibration_.width; ++u) {
+      // A real pixel integrates light over its area: average n x n rays on a regular sub-grid.
+      // Point sampling instead aliases fine texture at range, which locks SGBM's sub-pixel
+      // disparities to whole pixels (a 4 cm depth bias at 4 m).
+      double shade = 0.0;
+      for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) {
+          const double su = u + (i + 0.5) / n - 0.5;
+          const double sv = v + (j + 0.5) / n - 0.5;
+          const Eigen::Vector3d d_optical((su - cx) / calibration_.fx,
+                                          (sv - calibration_.cy) / calibration_.fy, 1.0);
+          shade += Shade(world, origin, (pose.linear() * d_optical).normalized());
+        }
+      }
+      shade /= n * n;
+      const double grey = kGreyScale * shade + options_.noise_stddev * noise(rng);
+      row[u] = static_cast<uint8_t>(std::clamp(std::lround(grey), 0L, 255L));
+    }
+  }
+}
+
+cv::Mat StereoRenderer::RenderEye(const World& world, Eye eye) const {
+  cv::Mat image(calibration_.height, calibration_.width, CV_8UC1);
+  RenderRows(world, eye, 0, calibration_.height, &image);
+  return image;
+}
+
+StereoImages StereoRenderer::Render(const World& world) const {
+  StereoImages images;
+  if (!options_.parallel) {
+    images.left = RenderEye(world, Eye::kLeft);
+    images.right = RenderEye(world, Eye::kRight);
+    return images;
+  }
+  // Bullet's ray test is not reentrant, so the second thread casts into its own copy.
+  const std::unique_ptr<World> copy = world.Clone();
+  std::thread right([&] { images.right = RenderEye(*copy, Eye::kRight); });
+  images.left = RenderEye(world, Eye::kLeft);
+  right.join();
+  return images;
+}
+
+}  // namespace stand_in_line::sim

@@ -1,0 +1,177 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "stand_in_line/sim/scene.h"
+#include "stand_in_line/sim/stereo_renderer.h"
+#include "stand_in_line/sim/world.h"
+
+namespace stand_in_line::sim {
+namespace {
+
+constexpr const char* kOnePerson = R"(
+camera: {width: 640, height: 480, fx: 400, baseline_m: 0.20, height_m: 1.4}
+people:
+  - {x: 2.5, y: 0.0, facing_deg: 180, height_m: 1.75, head: plain}
+seed: 11
+)";
+
+struct Rendered {
+  Scene scene;
+  StereoImages images;
+};
+
+Rendered RenderText(const std::string& text, bool parallel = true) {
+  Rendered r{Scene::FromString(text, "test.yaml"), {}};
+  World world;
+  r.scene.Populate(&world);
+  RenderOptions options{r.scene.lighting, r.scene.seed, r.scene.noise_stddev, 40.0, parallel};
+  const StereoRenderer renderer(r.scene.Calibration(), r.scene.Mount(), options);
+  r.images = renderer.Render(world);
+  return r;
+}
+
+// Disparity [px] at left pixel (u, v) by zero-mean normalised cross-correlation of a square
+// patch along the same row of the right image, searching [0, max_disparity].
+double MatchDisparity(const cv::Mat& left, const cv::Mat& right, int u, int v, int half,
+                      int max_disparity) {
+  cv::Mat l;
+  left(cv::Rect(u - half, v - half, 2 * half + 1, 2 * half + 1)).convertTo(l, CV_64F);
+  l -= cv::mean(l)[0];
+  double best = -2.0;
+  int best_d = -1;
+  for (int d = 0; d <= max_disparity && u - d - half >= 0; ++d) {
+    cv::Mat r;
+    right(cv::Rect(u - d - half, v - half, 2 * half + 1, 2 * half + 1)).convertTo(r, CV_64F);
+    r -= cv::mean(r)[0];
+    const double score = l.dot(r) / (cv::norm(l) * cv::norm(r) + 1e-9);
+    if (score > best) {
+      best = score;
+      best_d = d;
+    }
+  }
+  return best_d;
+}
+
+double PatchStddev(const cv::Mat& image, const Eigen::Vector3d& pixel, int half) {
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(image(cv::Rect(static_cast<int>(pixel.x()) - half,
+                                static_cast<int>(pixel.y()) - half, 2 * half + 1, 2 * half + 1)),
+                 mean, stddev);
+  return stddev[0];
+}
+
+double PatchMean(const cv::Mat& image, const Eigen::Vector3d& pixel, int half) {
+  return cv::mean(
+      image(cv::Rect(static_cast<int>(pixel.x()) - half, static_cast<int>(pixel.y()) - half,
+                     2 * half + 1, 2 * half + 1)))[0];
+}
+
+TEST(StereoRenderer, ImagesHaveTheCalibratedSize) {
+  const Rendered r = RenderText("camera: {width: 320, height: 200, fx: 200}\n");
+  for (const cv::Mat& image : {r.images.left, r.images.right}) {
+    EXPECT_EQ(image.type(), CV_8UC1);
+    EXPECT_EQ(image.cols, 320);
+    EXPECT_EQ(image.rows, 200);
+  }
+}
+
+TEST(StereoRenderer, DeterministicForASeed) {
+  const Rendered a = RenderText(kOnePerson);
+  const Rendered b = RenderText(kOnePerson, /*parallel=*/false);
+  EXPECT_EQ(cv::norm(a.images.left, b.images.left, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(a.images.right, b.images.right, cv::NORM_INF), 0.0);
+  const Rendered c = RenderText(std::string(kOnePerson) + "noise_stddev: 2.5\n");
+  EXPECT_GT(cv::norm(a.images.left, c.images.left, cv::NORM_L1), 0.0);
+}
+
+TEST(StereoRenderer, PersonAppearsShiftedByTheDisparity) {
+  const Rendered r = RenderText(kOnePerson);
+  World world;
+  r.scene.Populate(&world);
+  const StereoRenderer renderer(r.scene);
+  // A point on the chest, 0.12 m in front of the torso centre.
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(2.5 - 0.12, 0.0, 1.25), Eigen::Vector3d(2.5 - 0.12, 0.05, 1.0)}) {
+    const Eigen::Vector3d left = renderer.Project(p, Eye::kLeft);
+    const Eigen::Vector3d right = renderer.Project(p, Eye::kRight);
+    const double expected = 400.0 * 0.20 / left.z();  // fx * B / Z
+    EXPECT_NEAR(left.z(), 2.38, 1e-9);
+    EXPECT_NEAR(left.x() - right.x(), expected, 1e-9);
+    EXPECT_NEAR(left.y(), right.y(), 1e-9);
+    const double measured =
+        MatchDisparity(r.images.left, r.images.right, static_cast<int>(std::lround(left.x())),
+                       static_cast<int>(std::lround(left.y())), 7, 64);
+    EXPECT_NEAR(measured, expected, 1.0) << "at " << p.transpose();
+  }
+}
+
+TEST(StereoRenderer, FloorMatchesItsDepthAndTheSkyIsBackground) {
+  const Rendered r = RenderText(kOnePerson);
+  const StereoRenderer renderer(r.scene);
+  const Eigen::Vector3d floor = renderer.Project({3.0, -1.2, 0.0}, Eye::kLeft);
+  const double measured =
+      MatchDisparity(r.images.left, r.images.right, static_cast<int>(std::lround(floor.x())),
+                     static_cast<int>(std::lround(floor.y())), 7, 64);
+  EXPECT_NEAR(measured, 400.0 * 0.2 / 3.0, 1.0);
+  // Above the horizon nothing is hit: a flat background with only the image noise.
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(r.images.left(cv::Rect(0, 0, 640, 40)), mean, stddev);
+  EXPECT_NEAR(mean[0], 0.12 * 230.0, 2.0);
+  EXPECT_NEAR(stddev[0], 2.0, 0.5);
+}
+
+TEST(StereoRenderer, TextureFollowsThePaper) {
+  // Facing away: the back of the head (hair) is weakly textured, the clothes strongly.
+  const Rendered r = RenderText(R"(
+camera: {width: 640, height: 480, fx: 400, height_m: 1.4}
+people:
+  - {x: 2.0, y: 0.0, facing_deg: 0, height_m: 1.75, head: plain}
+noise_stddev: 0
+seed: 2
+)");
+  const StereoRenderer renderer(r.scene);
+  const BodyLandmarks lm = BuildBody(r.scene.people[0]).landmarks;
+  const Eigen::Vector3d hair =
+      renderer.Project({2.0 + lm.head_center.x() - 0.1, 0.0, lm.head_center.z()}, Eye::kLeft);
+  const Eigen::Vector3d back = renderer.Project({2.0 - 0.12, 0.0, 1.2}, Eye::kLeft);
+  EXPECT_LT(PatchStddev(r.images.left, hair, 4), 0.5 * PatchStddev(r.images.left, back, 4));
+}
+
+TEST(StereoRenderer, HatBrimShadesTheFace) {
+  const std::string base =
+      "camera: {width: 640, height: 480, fx: 400, height_m: 1.5}\nnoise_stddev: 0\npeople:\n";
+  const Rendered hat = RenderText(base + "  - {x: 2.0, y: 0.0, facing_deg: 180, head: hat}\n");
+  const Rendered bald = RenderText(base + "  - {x: 2.0, y: 0.0, facing_deg: 180, head: bald}\n");
+  const StereoRenderer renderer(hat.scene);
+  const BodyLandmarks lm = BuildBody(hat.scene.people[0]).landmarks;
+  const BodyLandmarks lm_bald = BuildBody(bald.scene.people[0]).landmarks;
+  const Eigen::Vector3d face = renderer.Project(
+      {2.0 - lm.head_center.x() - 0.09, 0.0, lm.head_center.z() - 0.02}, Eye::kLeft);
+  const Eigen::Vector3d face_bald = renderer.Project(
+      {2.0 - lm_bald.head_center.x() - 0.09, 0.0, lm_bald.head_center.z() - 0.02}, Eye::kLeft);
+  EXPECT_LT(PatchMean(hat.images.left, face, 3), 0.7 * PatchMean(bald.images.left, face_bald, 3));
+  EXPECT_LT(PatchStddev(hat.images.left, face, 3),
+            0.6 * PatchStddev(bald.images.left, face_bald, 3));
+}
+
+TEST(StereoRenderer, HarshLightingSaturates) {
+  const std::string scene = R"(
+camera: {width: 320, height: 240, fx: 200}
+people:
+  - {x: 2.0, y: 0.3, facing_deg: 200}
+boxes:
+  - {center: [6, 0, 1.25], size: [0.2, 12, 2.5]}
+seed: 5
+)";
+  const Rendered normal = RenderText(scene);
+  const Rendered harsh = RenderText(scene + "lighting: harsh\n");
+  const double pixels = 320.0 * 240.0;
+  const auto saturated = [](const cv::Mat& image) { return cv::countNonZero(image >= 255); };
+  EXPECT_LT(saturated(normal.images.left) / pixels, 0.001);
+  EXPECT_GT(saturated(harsh.images.left) / pixels, 0.02);
+}
+
+}  // namespace
+}  // namespace stand_in_line::sim
