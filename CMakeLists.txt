@@ -57,6 +57,10 @@ install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY config data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # --- benchmarks -------------------------------------------------------------------------------
+# The accuracy sweep (bench/detection_accuracy.cpp) needs only the libraries.
+add_executable(detection_accuracy bench/detection_accuracy.cpp)
+target_link_libraries(detection_accuracy PRIVATE stand_in_line_sim)
+target_compile_options(detection_accuracy PRIVATE ${SIL_WARNINGS})
 find_package(benchmark QUIET)
 find_package(PCL QUIET COMPONENTS common search segmentation kdtree)
 if(benchmark_FOUND AND PCL_FOUND)

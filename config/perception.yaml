@@ -4,7 +4,9 @@
 # include/stand_in_line/perception/*.h beside each field.
 stereo:
   algorithm: sgbm          # sgbm | bm (OpenCV); the paper used SRI's SVS
-  num_disparities: 96      # [px] multiple of 16
+  num_disparities: 0       # [px] multiple of 16; 0 = enough for min_range_m
+  min_range_m: 0.75        # [m] nearest surface the automatic range sees
+  pad_left: true           # match the left num_disparities columns too
   min_disparity: 0         # [px]
   block_size: 5            # [px] odd
   uniqueness_ratio: 10     # [%]
@@ -17,13 +19,14 @@ stereo:
   texture_window: 7        # [px]
   refine_iterations: 2     # sub-pixel Gauss-Newton steps (0 = off)
   refine_window: 5         # [px]
+  min_correlation: 0.5     # drop disparities whose patches correlate less (-1 = off)
 distance_map:
   cell_size_m: 0.01        # paper: 1 cm grid
   lateral_half_width_m: 4.0
   min_height_m: 0.10       # below: floor
   max_height_m: 2.40
   min_depth_m: 0.30
-  max_depth_m: 8.0
+  max_depth_m: 5.0
   merge_depth_m: 0.05
 smoothing:
   max_range_m: 4.0         # paper: neighbours beyond 4 m unused
@@ -38,7 +41,7 @@ landmarks:
   neck_search_from_m: 0.12
   neck_search_to_m: 0.40
   chest_below_neck_m: 0.20 # paper: chest 20 cm below the neck
-  slice_half_height_m: 0.02
+  slice_half_height_m: 0.05
   max_width_m: 1.2
   min_slice_points: 6
 hough:

@@ -2,4 +2,6 @@
 # Formats every C++ file of the project with .clang-format.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 cd "${SIL_ROOT}"
-find include src tools test bench nodes -name '*.h' -o -name '*.cpp' 2>/dev/null | xargs clang-format -i
+dirs=()
+for d in include src tools test bench nodes; do [[ -d "${d}" ]] && dirs+=("${d}"); done
+find "${dirs[@]}" \( -name '*.h' -o -name '*.cpp' \) -print0 | xargs -0 clang-format -i

@@ -133,8 +133,9 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
         throw std::runtime_error("truth file '" + *truth_path + "': " + e.what());
       }
     }
-    const cv::Mat picture = perception::DrawOverlay(result.people, result.disparity, options.hough,
-                                                    options.stereo.num_disparities, {}, truth);
+    const cv::Mat picture =
+        perception::DrawOverlay(result.people, result.disparity, options.hough,
+                                options.stereo.DisparitiesFor(calibration), {}, truth);
     bool written = false;
     try {
       written = cv::imwrite(*path, picture);

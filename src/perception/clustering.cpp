@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numeric>
 #include <utility>
 
@@ -15,6 +17,53 @@ int Find(std::vector<int>& parent, int i) {
     i = parent[i];
   }
   return i;
+}
+
+// Union towards the smaller id, so a root is its set's first cell in scan order.
+void Unite(std::vector<int>& parent, int a, int b) {
+  a = Find(parent, a);
+  b = Find(parent, b);
+  if (a < b) {
+    parent[b] = a;
+  } else if (b < a) {
+    parent[a] = b;
+  }
+}
+
+// First set bit at or after `col` in a row of `words` 64-bit words; INT_MAX when none.
+int NextSet(const uint64_t* row, int words, int col) {
+  int w = col >> 6;
+  if (w >= words) return std::numeric_limits<int>::max();
+  uint64_t bits = row[w] & (~uint64_t{0} << (col & 63));
+  while (bits == 0) {
+    if (++w == words) return std::numeric_limits<int>::max();
+    bits = row[w];
+  }
+  return (w << 6) + __builtin_ctzll(bits);
+}
+
+// One row of the connection window: the in-plane offsets (dr, dc) within the tolerance.
+struct WindowRow {
+  int half = -1;              // columns dc in [-half, half] (dr = 0: only dc > 0)
+  std::vector<float> depth2;  // [m^2] per dc + half: largest squared depth gap still connected
+};
+
+std::vector<WindowRow> MakeWindow(double tolerance, double cell) {
+  // "Within 5 cm" includes 5 cm: a relative epsilon keeps exact lattice distances in.
+  const double tol2 = tolerance * tolerance * (1.0 + 1e-9);
+  const int reach = static_cast<int>(std::floor(tolerance / cell + 1e-9));
+  std::vector<WindowRow> window(reach + 1);
+  for (int dr = 0; dr <= reach; ++dr) {
+    auto& row = window[dr];
+    while (row.half < reach && (dr * dr + (row.half + 1) * (row.half + 1)) * cell * cell <= tol2) {
+      ++row.half;
+    }
+    for (int dc = -row.half; dc <= row.half; ++dc) {
+      const double plane2 = (dr * dr + dc * dc) * cell * cell;
+      row.depth2.push_back(static_cast<float>(std::max(0.0, tolerance * tolerance - plane2)));
+    }
+  }
+  return window;
 }
 }  // namespace
 
@@ -36,103 +85,160 @@ Clusterer::Clusterer(ClusteringOptions options) : options_(std::move(options)) {
   options_.Validate();
 }
 
+void Clusterer::Index(const DistanceMap& map, int reach) const {
+  Scratch& s = scratch_;
+  // Bounding box of the occupied cells, padded by the reach left and right.
+  int r0 = map.rows;
+  int r1 = -1;
+  int c0 = map.cols;
+  int c1 = -1;
+  for (int r = 0; r < map.rows; ++r) {
+    const float* row = &map.depth[static_cast<size_t>(r) * map.cols];
+    for (int c = 0; c < map.cols; ++c) {
+      if (row[c] > 0.0F) {
+        r0 = std::min(r0, r);
+        r1 = r;
+        c0 = std::min(c0, c);
+        c1 = std::max(c1, c);
+      }
+    }
+  }
+  s.cell_of.clear();
+  s.box_of.clear();
+  if (r1 < 0) return;
+  s.c0 = std::max(0, c0 - reach);
+  s.bw = std::min(map.cols - 1, c1 + reach) - s.c0 + 1;
+  s.r0 = r0;
+  s.bh = r1 - r0 + 1;
+  const size_t box_size = static_cast<size_t>(s.bw) * s.bh;
+  if (s.id.size() < box_size) {
+    // Grown once; between calls every entry is back at "empty" (see Extract's end).
+    s.id.resize(box_size, -1);
+    s.label.resize(box_size, -1);
+    s.run_end.resize(box_size, 0);
+    s.depth.resize(box_size, 0.0F);
+  }
+  s.words = (s.bw + 63) / 64;
+  s.occupied.assign(static_cast<size_t>(s.words) * s.bh, 0);
+  for (int r = r0; r <= r1; ++r) {
+    const float* row = &map.depth[static_cast<size_t>(r) * map.cols];
+    for (int c = s.c0; c < s.c0 + s.bw; ++c) {
+      if (row[c] <= 0.0F) continue;
+      const int b = (r - r0) * s.bw + (c - s.c0);
+      s.occupied[static_cast<size_t>(r - r0) * s.words + ((c - s.c0) >> 6)] |= uint64_t{1}
+                                                                               << ((c - s.c0) & 63);
+      s.id[b] = static_cast<int>(s.cell_of.size());
+      s.depth[b] = row[c];
+      s.cell_of.push_back(r * map.cols + c);
+      s.box_of.push_back(b);
+    }
+  }
+}
+
 std::vector<Cluster> Clusterer::Extract(const DistanceMap& map) const {
-  const int rows = map.rows;
-  const int cols = map.cols;
-  const double tol2 = options_.tolerance_m * options_.tolerance_m;
-  // Forward half of the window: offsets (dr, dc) after (0, 0) in scan order whose in-plane
-  // distance alone is within the tolerance; the depth difference may use what is left.
-  const int reach = static_cast<int>(std::floor(options_.tolerance_m / map.cell + 1e-9));
-  struct Offset {
-    int dr, dc;
-    ptrdiff_t linear;  // dr * cols + dc
-    float depth2;      // [m^2] largest squared depth difference still connected
-  };
-  std::vector<Offset> offsets;
-  for (int dr = 0; dr <= reach; ++dr) {
-    for (int dc = -reach; dc <= reach; ++dc) {
-      if (dr == 0 && dc <= 0) continue;
-      // "Within 5 cm" includes 5 cm: a relative epsilon keeps exact lattice distances in.
-      const double plane2 = (dr * dr + dc * dc) * map.cell * map.cell;
-      if (plane2 <= tol2 * (1.0 + 1e-9)) {
-        offsets.push_back({dr, dc, static_cast<ptrdiff_t>(dr) * cols + dc,
-                           static_cast<float>(std::max(0.0, tol2 - plane2))});
-      }
-    }
-  }
-  // Compact occupied cells into ids so union-find touches only them.
-  std::vector<int> id(map.depth.size(), -1);
-  std::vector<int> cell_of;
-  cell_of.reserve(map.depth.size() / 8);
-  for (size_t i = 0; i < map.depth.size(); ++i) {
-    if (map.depth[i] > 0.0F) {
-      id[i] = static_cast<int>(cell_of.size());
-      cell_of.push_back(static_cast<int>(i));
-    }
-  }
-  std::vector<int> parent(cell_of.size());
+  const std::vector<WindowRow> window = MakeWindow(options_.tolerance_m, map.cell);
+  const int reach = static_cast<int>(window.size()) - 1;
+  Index(map, reach);
+  Scratch& s = scratch_;
+  const size_t n = s.cell_of.size();
+  const int bw = s.bw;
+  const int bh = s.bh;
+  std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
-  const float* depth = map.depth.data();
-  for (size_t k = 0; k < cell_of.size(); ++k) {
-    const int i = cell_of[k];
-    const int r = i / cols;
-    const int c = i % cols;
-    const float d = depth[i];
-    const bool inside = r + reach < rows && c >= reach && c + reach < cols;
-    int a = Find(parent, static_cast<int>(k));
-    for (const auto& o : offsets) {
-      if (!inside) {
-        const int rr = r + o.dr;
-        const int cc = c + o.dc;
-        if (rr >= rows || cc < 0 || cc >= cols) continue;
-      }
-      const ptrdiff_t j = i + o.linear;
-      const int kj = id[j];
-      if (kj < 0) continue;
-      const float dd = depth[j] - d;
-      if (dd * dd > o.depth2) continue;
-      const int b = Find(parent, kj);
-      if (a == b) continue;
-      // Union towards the smaller index, so a root is its set's first cell in scan order.
-      if (a < b) {
-        parent[b] = a;
-      } else {
-        parent[a] = b;
-        a = b;
+  const auto connected = [&s](int b, int j, float depth2) {
+    const float dd = s.depth[j] - s.depth[b];
+    return dd * dd <= depth2;
+  };
+
+  // Pass 1: the forward 8-neighbourhood, which joins almost every cell of a surface.
+  if (reach >= 1) {
+    const int near[4][2] = {{0, 1}, {1, -1}, {1, 0}, {1, 1}};
+    for (size_t k = 0; k < n; ++k) {
+      const int b = s.box_of[k];
+      const int r = b / bw;
+      const int c = b % bw;
+      for (const auto& o : near) {
+        if (r + o[0] >= bh || c + o[1] < 0 || c + o[1] >= bw) continue;
+        const int j = b + o[0] * bw + o[1];
+        if (s.id[j] >= 0 && connected(b, j, window[o[0]].depth2[o[1] + window[o[0]].half])) {
+          Unite(parent, static_cast<int>(k), s.id[j]);
+        }
       }
     }
   }
-  // Sizes first, so only the kept clusters allocate.
-  std::vector<int> size(cell_of.size(), 0);
-  for (size_t k = 0; k < cell_of.size(); ++k) {
+  // Pass 2: the rest of the window. Cells in the same pass-1 set need no test, so each window
+  // row is walked run by run: `label` is a cell's pass-1 set, `run_end` the last column of the
+  // run of cells with its label in its row. Every pair within the tolerance that pass 1 left
+  // apart is still tested, so the result is exactly Euclidean clustering; a dense surface costs
+  // a few runs per cell instead of the 40 tests of the full window.
+  for (size_t k = 0; k < n; ++k) s.label[s.box_of[k]] = Find(parent, static_cast<int>(k));
+  for (size_t k = n; k-- > 0;) {
+    const int b = s.box_of[k];
+    const bool continues =
+        k + 1 < n && s.box_of[k + 1] == b + 1 && (b + 1) % bw != 0 && s.label[b + 1] == s.label[b];
+    s.run_end[b] = continues ? s.run_end[b + 1] : b % bw;
+  }
+  for (size_t k = 0; k < n; ++k) {
+    const int b = s.box_of[k];
+    const int r = b / bw;
+    const int c = b % bw;
+    const int own = s.label[b];
+    for (int dr = 0; dr <= reach && r + dr < bh; ++dr) {
+      const WindowRow& row = window[dr];
+      if (row.half < 0) continue;
+      int col = std::max(0, dr == 0 ? c + 1 : c - row.half);
+      const int last = std::min(bw - 1, c + row.half);
+      const int base = (r + dr) * bw;
+      const uint64_t* bits = &s.occupied[static_cast<size_t>(r + dr) * s.words];
+      while ((col = NextSet(bits, s.words, col)) <= last) {
+        const int j = base + col;
+        const int other = s.label[j];
+        if (other == own) {
+          col = s.run_end[j] + 1;
+          continue;
+        }
+        if (connected(b, j, row.depth2[col - c + row.half])) {
+          Unite(parent, static_cast<int>(k), s.id[j]);
+        }
+        ++col;
+      }
+    }
+  }
+
+  // Components; sizes first, so only the kept clusters allocate.
+  std::vector<int> size(n, 0);
+  for (size_t k = 0; k < n; ++k) {
     parent[k] = Find(parent, static_cast<int>(k));
     ++size[parent[k]];
   }
-  std::vector<int> root_to_cluster(cell_of.size(), -1);
+  std::vector<int> cluster_of_root(n, -1);
   std::vector<Cluster> kept;
-  for (size_t k = 0; k < cell_of.size(); ++k) {
-    if (parent[k] == static_cast<int>(k) && size[k] >= options_.min_points) {
-      root_to_cluster[k] = static_cast<int>(kept.size());
-      kept.emplace_back();
-      kept.back().cells.reserve(size[k]);
-      kept.back().min_row = rows;
-      kept.back().min_col = cols;
-      kept.back().max_row = -1;
-      kept.back().max_col = -1;
-    }
+  for (size_t k = 0; k < n; ++k) {
+    if (parent[k] != static_cast<int>(k) || size[k] < options_.min_points) continue;
+    cluster_of_root[k] = static_cast<int>(kept.size());
+    Cluster& cl = kept.emplace_back();
+    cl.cells.reserve(size[k]);
+    cl.min_row = map.rows;
+    cl.min_col = map.cols;
+    cl.max_row = -1;
+    cl.max_col = -1;
   }
-  for (size_t k = 0; k < cell_of.size(); ++k) {
-    const int ci = root_to_cluster[parent[k]];
+  for (size_t k = 0; k < n; ++k) {
+    const int ci = cluster_of_root[parent[k]];
     if (ci < 0) continue;
     Cluster& cl = kept[ci];
-    const int i = cell_of[k];
+    const int i = s.cell_of[k];
     cl.cells.push_back(i);
-    const int r = i / cols;
-    const int c = i % cols;
-    cl.min_row = std::min(cl.min_row, r);
-    cl.max_row = std::max(cl.max_row, r);
-    cl.min_col = std::min(cl.min_col, c);
-    cl.max_col = std::max(cl.max_col, c);
+    cl.min_row = std::min(cl.min_row, i / map.cols);
+    cl.max_row = std::max(cl.max_row, i / map.cols);
+    cl.min_col = std::min(cl.min_col, i % map.cols);
+    cl.max_col = std::max(cl.max_col, i % map.cols);
+  }
+  // Leave the scratch grids empty for the next call.
+  for (const int b : s.box_of) {
+    s.id[b] = -1;
+    s.label[b] = -1;
+    s.depth[b] = 0.0F;
   }
   std::stable_sort(kept.begin(), kept.end(), [](const Cluster& a, const Cluster& b) {
     return a.cells.size() > b.cells.size();

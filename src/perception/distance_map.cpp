@@ -112,7 +112,17 @@ DistanceMap DistanceMapBuilder::Build(const cv::Mat& disparity,
     }
   }
   const double row0 = (mount.height_m - o.min_height_m) * inv_cell;  // row coordinate at up = h
+  const double pixel_cells = inv_cell / std::min(calibration.fx, calibration.fy);  // per m of z
   const double col0 = -map.min_lateral * inv_cell;
+  const auto add = [&](size_t i, float f) {
+    float& cell = map.depth[i];
+    if (count[i] == 0 || f < cell - merge) {
+      cell = f;  // first or nearer surface
+      count[i] = 1;
+    } else if (f <= cell + merge) {
+      cell += (f - cell) / static_cast<float>(++count[i]);  // same surface: running mean
+    }
+  };
   for (int v = 0; v < disparity.rows; ++v) {
     const double yn = (v - calibration.cy) / calibration.fy;  // Y / Z
     const double forward_per_z = ct - yn * st;
@@ -136,18 +146,26 @@ DistanceMap DistanceMapBuilder::Build(const cv::Mat& disparity,
       if (forward < o.min_depth_m || forward > o.max_depth_m) continue;
       const double rf = row0 - z * drop_per_z;
       const double cf = col0 + z * lateral_per_z[u] * inv_cell;
-      if (rf < 0.0 || cf < 0.0) continue;
-      const int r = static_cast<int>(rf);
-      const int c = static_cast<int>(cf);
-      if (r >= map.rows || c >= map.cols) continue;
-      const size_t i = static_cast<size_t>(r) * map.cols + c;
+      // A pixel covers z/f metres; farther than f * cell it spans more than one cell, and is
+      // written to every cell under it so that distant surfaces stay gap-free (else a wall at
+      // 4.5 m turns into a lattice of isolated cells).
+      const double half_foot = 0.5 * z * pixel_cells;  // [cells]
       const auto f = static_cast<float>(forward);
-      float& cell = map.depth[i];
-      if (count[i] == 0 || f < cell - merge) {
-        cell = f;  // first or nearer surface
-        count[i] = 1;
-      } else if (f <= cell + merge) {
-        cell += (f - cell) / static_cast<float>(++count[i]);  // same surface: running mean
+      if (half_foot <= 0.5) {  // within one cell: the cell of its centre
+        if (rf < 0.0 || cf < 0.0) continue;
+        const int r = static_cast<int>(rf);
+        const int c = static_cast<int>(cf);
+        if (r < map.rows && c < map.cols) add(static_cast<size_t>(r) * map.cols + c, f);
+        continue;
+      }
+      const int r_lo = static_cast<int>(std::floor(rf - half_foot));
+      const int r_hi = static_cast<int>(std::floor(rf + half_foot));
+      const int c_lo = static_cast<int>(std::floor(cf - half_foot));
+      const int c_hi = static_cast<int>(std::floor(cf + half_foot));
+      for (int r = std::max(0, r_lo); r <= std::min(map.rows - 1, r_hi); ++r) {
+        for (int c = std::max(0, c_lo); c <= std::min(map.cols - 1, c_hi); ++c) {
+          add(static_cast<size_t>(r) * map.cols + c, f);
+        }
       }
     }
   }

@@ -113,17 +113,18 @@ void HoughFitter::Vote(const Stamp& stamp, const std::vector<Eigen::Vector2d>& p
     return static_cast<size_t>(std::lower_bound(stamp.begin(), stamp.end(), a, by_angle) -
                                stamp.begin());
   };
+  // The plane's margin (MakePlane) exceeds the stamp's reach, so every vote lands inside it and
+  // an entry's vote is a fixed linear offset from the point's cell.
   const int w = plane->width;
-  const int h = plane->height;
+  std::vector<ptrdiff_t> linear(stamp.size());
+  for (size_t k = 0; k < stamp.size(); ++k) {
+    linear[k] = static_cast<ptrdiff_t>(stamp[k].dy) * w + stamp[k].dx;
+  }
   float* votes = plane->votes.data();
   const auto vote_range = [&](size_t begin, size_t end, int px, int py) {
-    for (size_t k = begin; k < end; ++k) {
-      const auto& e = stamp[k];
-      const int cx = px - e.dx;  // the centre that would put this point on the rim
-      const int cy = py - e.dy;
-      if (cx < 0 || cy < 0 || cx >= w || cy >= h) continue;
-      votes[static_cast<size_t>(cy) * w + cx] += e.weight;
-    }
+    // The centre that would put this point on the rim: point - offset.
+    float* at = votes + static_cast<ptrdiff_t>(py) * w + px;
+    for (size_t k = begin; k < end; ++k) at[-linear[k]] += stamp[k].weight;
   };
   for (const auto& p : points) {
     const int px = static_cast<int>(std::lround((p.x() - plane->origin.x()) / plane->cell));
@@ -169,14 +170,17 @@ struct Peak {
 };
 
 Peak FindPeak(const HoughPlane& plane) {
-  Peak best;
-  for (int iy = 0; iy < plane.height; ++iy) {
-    for (int ix = 0; ix < plane.width; ++ix) {
-      const float v = plane.at(ix, iy);
-      if (v > best.value) best = {ix, iy, v};
+  const float* v = plane.votes.data();
+  const size_t n = plane.votes.size();
+  size_t best = 0;
+  float value = -1.0F;
+  for (size_t i = 0; i < n; ++i) {
+    if (v[i] > value) {
+      value = v[i];
+      best = i;
     }
   }
-  return best;
+  return {static_cast<int>(best % plane.width), static_cast<int>(best / plane.width), value};
 }
 
 // Centre of the peak refined by the centroid of its 3x3 neighbourhood [m].
@@ -204,20 +208,25 @@ Eigen::Vector2d PeakCentre(const HoughPlane& plane, const Peak& peak) {
 std::optional<EllipseFit> HoughFitter::FitEllipse(const std::vector<Eigen::Vector2d>& points,
                                                   const Eigen::Vector2d& camera) const {
   if (points.size() < 3) return std::nullopt;
-  const auto planes = EllipsePlanes(points, camera);
-  const int n = static_cast<int>(planes.size());
+  // One plane at a time in one buffer: only the planes' peaks are kept.
+  HoughPlane plane = MakePlane(points, options_.ellipse_a_m + options_.rim_half_width_m);
+  const int n = static_cast<int>(ellipse_stamps_.size());
   std::vector<Peak> peaks;
   peaks.reserve(n);
   int best = 0;
+  EllipseFit fit;
   for (int k = 0; k < n; ++k) {
-    peaks.push_back(FindPeak(planes[k]));
-    if (peaks[k].value > peaks[best].value) best = k;
+    if (k > 0) std::fill(plane.votes.begin(), plane.votes.end(), 0.0F);
+    Vote(ellipse_stamps_[k], points, camera, &plane);
+    peaks.push_back(FindPeak(plane));
+    if (k == 0 || peaks[k].value > peaks[best].value) {
+      best = k;
+      fit.centre = PeakCentre(plane, peaks[k]);
+    }
   }
   if (peaks[best].value <= 0.0F) return std::nullopt;
-  EllipseFit fit;
   fit.plane = best;
   fit.score = peaks[best].value;
-  fit.centre = PeakCentre(planes[best], peaks[best]);
   const double step = M_PI / n;
   double theta = best * step;
   if (options_.interpolate_planes && n >= 3) {

@@ -76,7 +76,8 @@ DetectionResult PeopleDetector::Detect(const cv::Mat& left, const cv::Mat& right
   }
   DetectionResult result;
   const double t0 = Now();
-  result.disparity = matcher_.Compute(left, right);
+  result.num_disparities = options_.stereo.DisparitiesFor(calibration);
+  result.disparity = matcher_.Compute(left, right, result.num_disparities);
   result.timing.emplace_back("stereo", 1e3 * (Now() - t0));
   Run(&result, calibration, mount);
   return result;

@@ -50,6 +50,10 @@ DetectedPerson PersonFromJson(const nlohmann::json& j) {
   p.head_height = number("head_height", false, 0.0);
   p.chest_height = number("chest_height", false, 0.0);
   p.points = static_cast<int>(number("points", false, 0.0));
+  // Not in the format: the chest ellipse lies across the facing, the head over the centre.
+  p.ellipse_theta = std::fmod(p.facing + 1.5 * M_PI, M_PI);
+  p.head_x = p.x;
+  p.head_y = p.y;
   return p;
 }
 

@@ -28,10 +28,42 @@ cv::Mat ToGrey(const cv::Mat& image, const char* which) {
   }
   return grey;
 }
+// Zero-mean normalised cross-correlation of the left patch at (x, y) and the right patch at
+// (x - d, y), half size h, the right one interpolated; in [-1, 1], -1 when undefined.
+double Correlation(const cv::Mat& l, const cv::Mat& r, int x, int y, int h, double d) {
+  double sl = 0.0;
+  double sr = 0.0;
+  double sll = 0.0;
+  double srr = 0.0;
+  double slr = 0.0;
+  int n = 0;
+  for (int dy = -h; dy <= h; ++dy) {
+    const float* lr = l.ptr<float>(y + dy);
+    const float* rr = r.ptr<float>(y + dy);
+    for (int dx = -h; dx <= h; ++dx) {
+      const double xr = x + dx - d;
+      const int i0 = static_cast<int>(std::floor(xr));
+      if (i0 < 0 || i0 + 1 >= l.cols) continue;
+      const double a = xr - i0;
+      const double vr = (1.0 - a) * rr[i0] + a * rr[i0 + 1];
+      const double vl = lr[x + dx];
+      sl += vl;
+      sr += vr;
+      sll += vl * vl;
+      srr += vr * vr;
+      slr += vl * vr;
+      ++n;
+    }
+  }
+  if (n < 3) return -1.0;
+  const double cov = slr - sl * sr / n;
+  const double var = (sll - sl * sl / n) * (srr - sr * sr / n);
+  return var > 1e-9 ? cov / std::sqrt(var) : -1.0;
+}
 }  // namespace
 
 void RefineDisparity(const cv::Mat& left, const cv::Mat& right, int window, int iterations,
-                     cv::Mat* disparity) {
+                     double min_correlation, cv::Mat* disparity) {
   CV_Assert(left.type() == CV_8UC1 && right.type() == CV_8UC1 && left.size() == right.size());
   CV_Assert(disparity->type() == CV_16SC1 && disparity->size() == left.size());
   cv::Mat l;
@@ -70,6 +102,10 @@ void RefineDisparity(const cv::Mat& left, const cv::Mat& right, int window, int 
         if (gg < 1e-6) break;
         d = std::clamp(d - ge / gg, d0 - 1.0, d0 + 1.0);
       }
+      if (min_correlation > -1.0 && Correlation(l, r, x, y, h, d) < min_correlation) {
+        drow[x] = -16;  // the two patches do not look alike: a guessed disparity
+        continue;
+      }
       drow[x] = static_cast<int16_t>(std::lround(d * 16.0));
     }
   }
@@ -79,6 +115,8 @@ StereoMatcherOptions StereoMatcherOptions::Load(OptionReader& reader) {
   StereoMatcherOptions o;
   reader.Get("algorithm", &o.algorithm);
   reader.Get("num_disparities", &o.num_disparities);
+  reader.Get("min_range_m", &o.min_range_m);
+  reader.Get("pad_left", &o.pad_left);
   reader.Get("min_disparity", &o.min_disparity);
   reader.Get("block_size", &o.block_size);
   reader.Get("uniqueness_ratio", &o.uniqueness_ratio);
@@ -91,6 +129,7 @@ StereoMatcherOptions StereoMatcherOptions::Load(OptionReader& reader) {
   reader.Get("texture_window", &o.texture_window);
   reader.Get("refine_iterations", &o.refine_iterations);
   reader.Get("refine_window", &o.refine_window);
+  reader.Get("min_correlation", &o.min_correlation);
   reader.Finish();
   o.Validate();
   return o;
@@ -105,9 +144,10 @@ void StereoMatcherOptions::Validate() const {
     throw OptionError(std::string(kSection) + ".sgbm_mode: must be 'sgbm', 'hh' or '3way', got '" +
                       sgbm_mode + "'");
   }
-  RequireOption(num_disparities > 0 && num_disparities % 16 == 0 && num_disparities <= 512,
-                kSection, "num_disparities", "must be a positive multiple of 16, at most 512",
-                num_disparities);
+  RequireOption(num_disparities >= 0 && num_disparities % 16 == 0 && num_disparities <= 512,
+                kSection, "num_disparities",
+                "must be 0 (automatic) or a multiple of 16, at most 512", num_disparities);
+  RequireInRange(min_range_m, 0.1, 20.0, kSection, "min_range_m");
   RequireOption(block_size % 2 == 1 && block_size >= 1 && block_size <= 51, kSection, "block_size",
                 "must be odd, in [1, 51]", block_size);
   if (algorithm == "bm") {
@@ -121,6 +161,7 @@ void StereoMatcherOptions::Validate() const {
   RequireOption(texture_window % 2 == 1 && texture_window >= 3 && texture_window <= 51, kSection,
                 "texture_window", "must be odd, in [3, 51]", texture_window);
   RequireInRange(refine_iterations, 0, 10, kSection, "refine_iterations");
+  RequireInRange(min_correlation, -1.0, 1.0, kSection, "min_correlation");
   RequireOption(refine_window % 2 == 1 && refine_window >= 3 && refine_window <= 31, kSection,
                 "refine_window", "must be odd, in [3, 31]", refine_window);
 }
@@ -129,39 +170,62 @@ StereoMatcher::StereoMatcher(StereoMatcherOptions options) : options_(std::move(
   options_.Validate();
 }
 
-cv::Mat StereoMatcher::Compute(const cv::Mat& left, const cv::Mat& right) const {
+int StereoMatcherOptions::DisparitiesFor(const StereoCalibration& calibration) const {
+  if (num_disparities > 0) return num_disparities;
+  const double needed =
+      calibration.fx * calibration.baseline / min_range_m - calibration.cx_offset - min_disparity;
+  const int n = 16 * static_cast<int>(std::ceil(std::max(1.0, needed) / 16.0));
+  return std::min(n, 512);
+}
+
+cv::Mat StereoMatcher::Compute(const cv::Mat& left, const cv::Mat& right,
+                               int num_disparities) const {
   const cv::Mat l = ToGrey(left, "left");
   const cv::Mat r = ToGrey(right, "right");
   if (l.size() != r.size()) {
     throw std::invalid_argument("left and right images differ in size");
   }
-  if (l.cols <= options_.num_disparities + options_.block_size) {
+  const auto& o = options_;
+  const int n = num_disparities > 0 ? num_disparities : o.num_disparities;
+  if (n <= 0 || n % 16 != 0) {
+    throw std::invalid_argument(
+        "stereo: num_disparities must be a positive multiple of 16 (automatic needs the "
+        "calibration)");
+  }
+  if (l.cols <= n + o.block_size) {
     throw std::invalid_argument("image is narrower than the disparity search range");
   }
-  const auto& o = options_;
-  cv::Mat disparity;
+  cv::Mat lp = l;
+  cv::Mat rp = r;
+  const int pad = o.pad_left ? n : 0;
+  if (pad > 0) {
+    cv::copyMakeBorder(l, lp, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::copyMakeBorder(r, rp, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+  }
+  cv::Mat padded;
   if (o.algorithm == "bm") {
-    auto bm = cv::StereoBM::create(o.num_disparities, o.block_size);
+    auto bm = cv::StereoBM::create(n, o.block_size);
     bm->setMinDisparity(o.min_disparity);
     bm->setUniquenessRatio(o.uniqueness_ratio);
     bm->setSpeckleWindowSize(o.speckle_window_size);
     bm->setSpeckleRange(o.speckle_range);
     bm->setDisp12MaxDiff(o.disp12_max_diff);
     bm->setPreFilterCap(o.pre_filter_cap);
-    bm->compute(l, r, disparity);
+    bm->compute(lp, rp, padded);
   } else {
     // P1, P2: OpenCV's recommended smoothness penalties 8*cn*bs^2 and 32*cn*bs^2.
     const int area = o.block_size * o.block_size;
     const int mode = o.sgbm_mode == "hh"     ? cv::StereoSGBM::MODE_HH
                      : o.sgbm_mode == "3way" ? cv::StereoSGBM::MODE_SGBM_3WAY
                                              : cv::StereoSGBM::MODE_SGBM;
-    auto sgbm = cv::StereoSGBM::create(
-        o.min_disparity, o.num_disparities, o.block_size, 8 * area, 32 * area, o.disp12_max_diff,
-        o.pre_filter_cap, o.uniqueness_ratio, o.speckle_window_size, o.speckle_range, mode);
-    sgbm->compute(l, r, disparity);
+    auto sgbm = cv::StereoSGBM::create(o.min_disparity, n, o.block_size, 8 * area, 32 * area,
+                                       o.disp12_max_diff, o.pre_filter_cap, o.uniqueness_ratio,
+                                       o.speckle_window_size, o.speckle_range, mode);
+    sgbm->compute(lp, rp, padded);
   }
+  cv::Mat disparity = padded(cv::Rect(pad, 0, l.cols, l.rows)).clone();
   if (o.refine_iterations > 0) {
-    RefineDisparity(l, r, o.refine_window, o.refine_iterations, &disparity);
+    RefineDisparity(l, r, o.refine_window, o.refine_iterations, o.min_correlation, &disparity);
   }
   if (o.texture_threshold > 0.0) {
     // Local variance E[I^2] - E[I]^2 over the window.

@@ -78,9 +78,11 @@ void DetectScene(const std::vector<P>& people, bool wall, int seed, Outcome* out
 
 TEST(DetectionEndToEnd, NineInTenPeopleWithinFiveCentimetresAndTwentyDegrees) {
   // Front (180), back (0), side (+-90) and 45 deg views (45, 135, -135, -45), 1.2-4 m, one to
-  // four people per scene, varied heights and heads.
+  // four people per scene, varied heights and heads; nobody hidden behind anyone else.
   const std::vector<std::vector<P>> scenes = {
       {{1.3, 0.0, 180, 1.75, "plain"}},
+      {{1.0, -0.1, 90, 1.70, "plain"}},
+      {{2.2, 0.5, -45, 1.74, "hat"}, {3.4, -0.5, 180, 1.70, "upswept"}},
       {{2.0, 0.2, 0, 1.80, "plain"}},
       {{3.0, -0.3, 90, 1.70, "bald"}},
       {{4.0, 0.4, 135, 1.85, "plain"}},
@@ -93,11 +95,11 @@ TEST(DetectionEndToEnd, NineInTenPeopleWithinFiveCentimetresAndTwentyDegrees) {
        {2.5, 0.8, 135, 1.68, "plain"},
        {3.8, 0.0, 180, 1.88, "bald"}},
       {{2.0, -1.0, 90, 1.76, "plain"},
-       {2.4, 0.0, 180, 1.62, "plain"},
+       {2.4, 0.35, 180, 1.62, "plain"},
        {3.0, 1.1, 0, 1.80, "bald"},
        {4.0, -0.3, 45, 1.74, "plain"}},
       {{1.6, 0.7, -45, 1.70, "plain"},
-       {2.2, -0.4, -135, 1.85, "plain"},
+       {2.2, -0.2, -135, 1.85, "plain"},
        {3.0, 0.4, 90, 1.66, "plain"},
        {3.8, -1.2, 180, 1.78, "bald"}},
   };

@@ -17,6 +17,11 @@ TEST(PerceptionOptions, ShippedConfigEqualsTheDefaults) {
   EXPECT_EQ(loaded.stereo.num_disparities, d.stereo.num_disparities);
   EXPECT_EQ(loaded.stereo.block_size, d.stereo.block_size);
   EXPECT_EQ(loaded.stereo.refine_iterations, d.stereo.refine_iterations);
+  EXPECT_DOUBLE_EQ(loaded.stereo.min_correlation, d.stereo.min_correlation);
+  EXPECT_EQ(loaded.stereo.num_disparities, d.stereo.num_disparities);
+  EXPECT_DOUBLE_EQ(loaded.stereo.min_range_m, d.stereo.min_range_m);
+  EXPECT_EQ(loaded.stereo.pad_left, d.stereo.pad_left);
+  EXPECT_DOUBLE_EQ(loaded.distance_map.max_depth_m, d.distance_map.max_depth_m);
   EXPECT_DOUBLE_EQ(loaded.stereo.texture_threshold, d.stereo.texture_threshold);
   EXPECT_DOUBLE_EQ(loaded.distance_map.cell_size_m, d.distance_map.cell_size_m);
   EXPECT_DOUBLE_EQ(loaded.distance_map.min_height_m, d.distance_map.min_height_m);

@@ -57,7 +57,10 @@ TEST(StereoMatcher, BadImagesThrow) {
   cv::Mat left;
   cv::Mat right;
   MakePair(10, &left, &right);
-  const StereoMatcher m{StereoMatcherOptions{}};
+  StereoMatcherOptions o;
+  o.num_disparities = 64;
+  const StereoMatcher m(o);
+  ASSERT_NO_THROW(m.Compute(left, right));
   EXPECT_THROW(m.Compute(cv::Mat(), right), std::invalid_argument);
   EXPECT_THROW(m.Compute(left, right(cv::Rect(0, 0, 300, 240)).clone()), std::invalid_argument);
   cv::Mat wide16;
@@ -66,6 +69,43 @@ TEST(StereoMatcher, BadImagesThrow) {
   EXPECT_THROW(
       m.Compute(left(cv::Rect(0, 0, 60, 240)).clone(), right(cv::Rect(0, 0, 60, 240)).clone()),
       std::invalid_argument);
+}
+
+TEST(StereoMatcher, PaddingGivesTheLeftColumnsDisparities) {
+  cv::Mat left;
+  cv::Mat right;
+  MakePair(24, &left, &right);
+  StereoMatcherOptions o;
+  o.num_disparities = 64;
+  const auto left_columns = [](const cv::Mat& d) {
+    int valid = 0;
+    for (int r = 20; r < d.rows - 20; ++r) {
+      for (int c = 30; c < 60; ++c) valid += d.at<int16_t>(r, c) > 0 ? 1 : 0;
+    }
+    return valid;
+  };
+  o.pad_left = false;
+  EXPECT_EQ(left_columns(StereoMatcher(o).Compute(left, right)), 0);  // OpenCV's blind strip
+  o.pad_left = true;
+  const cv::Mat d = StereoMatcher(o).Compute(left, right);
+  EXPECT_GT(left_columns(d), 0.9 * 200 * 30);
+  EXPECT_EQ(d.size(), left.size());
+}
+
+TEST(StereoMatcherOptions, AutomaticRangeCoversTheNearestSurface) {
+  StereoCalibration c;
+  c.fx = 400;
+  c.baseline = 0.2;
+  StereoMatcherOptions o;               // num_disparities 0: automatic
+  EXPECT_EQ(o.DisparitiesFor(c), 112);  // 400 * 0.2 / 0.75 = 106.7 -> 112
+  o.min_range_m = 1.5;
+  EXPECT_EQ(o.DisparitiesFor(c), 64);  // 53.3 -> 64
+  o.num_disparities = 48;
+  EXPECT_EQ(o.DisparitiesFor(c), 48);
+  cv::Mat left;
+  cv::Mat right;
+  MakePair(10, &left, &right);
+  EXPECT_THROW(StereoMatcher(StereoMatcherOptions{}).Compute(left, right), std::invalid_argument);
 }
 
 TEST(StereoMatcherOptions, ValidationNamesTheKey) {

@@ -28,7 +28,11 @@ struct DistanceMapOptions {
   double min_height_m = 0.10;
   double max_height_m = 2.40;  // [m] above the tallest person (2.3 m) plus a margin
   double min_depth_m = 0.30;   // [m] nearer points are matching noise
-  double max_depth_m = 8.0;    // [m] beyond that the default head's depth error exceeds 30 cm
+  // [m] farther points are dropped. The robot views a line from 1.5 m and walks along it
+  // (paper §3.2), so it needs people within a few metres. Past 5 m one pixel of the default head
+  // spans more than a 1 cm cell, the grid turns sparse and smoothing is off (> 4 m): far walls
+  // break into fragments that cost clustering time and never pass as people.
+  double max_depth_m = 5.0;
   // [m] pixels landing in an occupied cell are averaged with it when within this depth of it;
   // a nearer surface replaces it, a farther one is hidden behind it (one depth per cell).
   double merge_depth_m = 0.05;

@@ -31,9 +31,11 @@ struct LandmarkOptions {
   double neck_search_from_m = 0.12;
   double neck_search_to_m = 0.40;
   double chest_below_neck_m = 0.20;  // [m] paper §3.1
-  // [m] half height of the chest and nose slices: +-2 cm gathers 5 rows of 1 cm cells, enough
-  // points for the fit while staying on the same body section.
-  double slice_half_height_m = 0.02;
+  // [m] half height of the chest and nose slices, each column averaged over them. +-5 cm gathers
+  // 11 rows of 1 cm cells, a third of one row's stereo noise; the torso is a vertical prism and
+  // the head nearly a cylinder over that band. Measured on 72 rendered single people (2-4 m,
+  // every 30 deg): +-2 cm gave 69 within 5 cm / 20 deg with 2 front-back flips, +-5 cm all 72.
+  double slice_half_height_m = 0.05;
   // [m] clusters wider than this (laterally) are furniture or several people merged.
   double max_width_m = 1.2;
   int min_slice_points = 6;  // slices with fewer columns are not fitted

@@ -41,6 +41,7 @@ struct PerceptionOptions {
 struct DetectionResult {
   std::vector<DetectedPerson> people;
   cv::Mat disparity;                                   // CV_16S, 1/16 px
+  int num_disparities = 0;                             // [px] search range used (Detect only)
   std::vector<std::pair<std::string, double>> timing;  // [ms] per stage, in pipeline order
   int clusters = 0;                                    // clusters before the person tests
 };

@@ -29,7 +29,8 @@ struct DetectedPerson {
 // {"x", "y", "facing", "head_height", "chest_height", "points"}.
 nlohmann::json ToJson(const DetectedPerson& person);
 nlohmann::json ToJson(const std::vector<DetectedPerson>& people);
-// Reads that format; missing required fields throw std::runtime_error naming the field.
+// Reads that format; missing required fields throw std::runtime_error naming the field. The fit
+// details it lacks are derived: the ellipse across the facing, the head over the centre.
 DetectedPerson PersonFromJson(const nlohmann::json& j);
 std::vector<DetectedPerson> PeopleFromJson(const nlohmann::json& array);
 

@@ -8,14 +8,22 @@
 #include <opencv2/core.hpp>
 
 #include "stand_in_line/common/options.h"
+#include "stand_in_line/perception/camera.h"
 
 namespace stand_in_line::perception {
 
 struct StereoMatcherOptions {
   std::string algorithm = "sgbm";  // "sgbm" (cv::StereoSGBM) or "bm" (cv::StereoBM)
-  // [px] search range, a multiple of 16. 96 px covers 0.83 m and beyond for the default head
-  // (fx = 400 px, baseline 0.20 m); the paper viewed people from 1.5 m and farther.
-  int num_disparities = 96;
+  // [px] search range, a multiple of 16; 0 = just enough for min_range_m with the calibration
+  // in use (fx * baseline / min_range_m, rounded up): 112 px for the default head.
+  int num_disparities = 0;
+  // [m] nearest surface the automatic range must see. The paper viewed people from 1.5 m
+  // (stereo "not reliable closer in"); a person 1 m away seen side-on is 0.79 m at the chest.
+  double min_range_m = 0.75;
+  // OpenCV's matchers give no disparity in the left num_disparities columns (the search would
+  // leave the right image): with pad_left both images are padded with black on the left first,
+  // so those columns get the disparities that stay inside the right image.
+  bool pad_left = true;
   int min_disparity = 0;  // [px]
   // [px] odd matching window. 5 keeps body edges sharp at 640x480; BM needs >= 5.
   int block_size = 5;
@@ -38,22 +46,31 @@ struct StereoMatcherOptions {
   // most 1 px. 0 iterations turn it off.
   int refine_iterations = 2;
   int refine_window = 5;  // [px] odd
+  // After refinement, a disparity whose two refine_window patches correlate (zero-mean NCC)
+  // below this is dropped: on weak texture (hair, the back of a head) the matcher fills in the
+  // disparity of the textured surface below, and the patches then do not match. -1 = off.
+  double min_correlation = 0.5;
 
   static StereoMatcherOptions Load(OptionReader& reader);
   void Validate() const;  // throws OptionError naming the key
+  // The search range for this calibration [px]: num_disparities, or the automatic one.
+  int DisparitiesFor(const StereoCalibration& calibration) const;
 };
 
 // The sub-pixel refinement above, on its own: refines `disparity` (CV_16S, 1/16 px) in place.
+// Pixels whose patches correlate below `min_correlation` become invalid (-16).
 void RefineDisparity(const cv::Mat& left, const cv::Mat& right, int window, int iterations,
-                     cv::Mat* disparity);
+                     double min_correlation, cv::Mat* disparity);
 
 class StereoMatcher {
  public:
   explicit StereoMatcher(StereoMatcherOptions options);
 
   // Left/right rectified images (8-bit grey or BGR, same size) -> CV_16S disparity in 1/16 px
-  // (OpenCV's convention), invalid pixels < 0. Throws std::invalid_argument on bad images.
-  cv::Mat Compute(const cv::Mat& left, const cv::Mat& right) const;
+  // (OpenCV's convention), invalid pixels < 0. `num_disparities` overrides the options' (it must
+  // be given when they say 0 = automatic; see DisparitiesFor). Throws std::invalid_argument on
+  // bad images.
+  cv::Mat Compute(const cv::Mat& left, const cv::Mat& right, int num_disparities = 0) const;
 
   const StereoMatcherOptions& options() const { return options_; }
 
