@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <optional>
@@ -101,8 +102,12 @@ struct Frame {
   std::vector<int> landmarks_of_truth;
 };
 
+// The defaults, or the perception YAML named by SIL_PERCEPTION_CONFIG (to compare settings).
 const p::PerceptionOptions& Options() {
-  static const p::PerceptionOptions options;
+  static const p::PerceptionOptions options = [] {
+    const char* path = std::getenv("SIL_PERCEPTION_CONFIG");
+    return path != nullptr ? p::PerceptionOptions::LoadFile(path) : p::PerceptionOptions{};
+  }();
   return options;
 }
 

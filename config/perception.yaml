@@ -42,6 +42,7 @@ landmarks:
   neck_search_to_m: 0.40
   chest_below_neck_m: 0.20 # paper: chest 20 cm below the neck
   slice_half_height_m: 0.05
+  slice_column_m: 0.01
   max_width_m: 1.2
   min_slice_points: 6
 hough:

@@ -87,29 +87,27 @@ Clusterer::Clusterer(ClusteringOptions options) : options_(std::move(options)) {
 
 void Clusterer::Index(const DistanceMap& map, int reach) const {
   Scratch& s = scratch_;
-  // Bounding box of the occupied cells, padded by the reach left and right.
-  int r0 = map.rows;
-  int r1 = -1;
+  // One pass over the map: the occupied cells in scan order, and their bounding box (padded by
+  // the reach left and right).
+  s.cell_of.clear();
+  s.box_of.clear();
   int c0 = map.cols;
   int c1 = -1;
   for (int r = 0; r < map.rows; ++r) {
     const float* row = &map.depth[static_cast<size_t>(r) * map.cols];
     for (int c = 0; c < map.cols; ++c) {
-      if (row[c] > 0.0F) {
-        r0 = std::min(r0, r);
-        r1 = r;
-        c0 = std::min(c0, c);
-        c1 = std::max(c1, c);
-      }
+      if (row[c] > 0.0F) s.cell_of.push_back(r * map.cols + c);
     }
   }
-  s.cell_of.clear();
-  s.box_of.clear();
-  if (r1 < 0) return;
+  if (s.cell_of.empty()) return;
+  for (const int i : s.cell_of) {
+    c0 = std::min(c0, i % map.cols);
+    c1 = std::max(c1, i % map.cols);
+  }
+  s.r0 = s.cell_of.front() / map.cols;
+  s.bh = s.cell_of.back() / map.cols - s.r0 + 1;
   s.c0 = std::max(0, c0 - reach);
   s.bw = std::min(map.cols - 1, c1 + reach) - s.c0 + 1;
-  s.r0 = r0;
-  s.bh = r1 - r0 + 1;
   const size_t box_size = static_cast<size_t>(s.bw) * s.bh;
   if (s.id.size() < box_size) {
     // Grown once; between calls every entry is back at "empty" (see Extract's end).
@@ -120,18 +118,15 @@ void Clusterer::Index(const DistanceMap& map, int reach) const {
   }
   s.words = (s.bw + 63) / 64;
   s.occupied.assign(static_cast<size_t>(s.words) * s.bh, 0);
-  for (int r = r0; r <= r1; ++r) {
-    const float* row = &map.depth[static_cast<size_t>(r) * map.cols];
-    for (int c = s.c0; c < s.c0 + s.bw; ++c) {
-      if (row[c] <= 0.0F) continue;
-      const int b = (r - r0) * s.bw + (c - s.c0);
-      s.occupied[static_cast<size_t>(r - r0) * s.words + ((c - s.c0) >> 6)] |= uint64_t{1}
-                                                                               << ((c - s.c0) & 63);
-      s.id[b] = static_cast<int>(s.cell_of.size());
-      s.depth[b] = row[c];
-      s.cell_of.push_back(r * map.cols + c);
-      s.box_of.push_back(b);
-    }
+  for (size_t k = 0; k < s.cell_of.size(); ++k) {
+    const int i = s.cell_of[k];
+    const int r = i / map.cols - s.r0;
+    const int c = i % map.cols - s.c0;
+    const int b = r * s.bw + c;
+    s.occupied[static_cast<size_t>(r) * s.words + (c >> 6)] |= uint64_t{1} << (c & 63);
+    s.id[b] = static_cast<int>(k);
+    s.depth[b] = map.depth[i];
+    s.box_of.push_back(b);
   }
 }
 

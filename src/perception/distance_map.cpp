@@ -96,20 +96,25 @@ DistanceMap DistanceMapBuilder::Build(const cv::Mat& disparity,
   const double inv_cell = 1.0 / o.cell_size_m;
   const float merge = static_cast<float>(o.merge_depth_m);
   // Per column: left/Z; per row: forward/Z and drop/Z, so each pixel costs a depth and three
-  // multiplications. Fixed-point disparities take their depth from a table.
-  std::vector<double> lateral_per_z(disparity.cols);
+  // multiplications; depths come from a table indexed by the fixed-point disparity.
+  std::vector<double> lateral_cells_per_z(disparity.cols);
   for (int u = 0; u < disparity.cols; ++u) {
-    lateral_per_z[u] = -(u - calibration.cx) / calibration.fx;
+    lateral_cells_per_z[u] = -(u - calibration.cx) / calibration.fx * inv_cell;
   }
-  std::vector<double> z_of_fixed;
-  if (disparity.type() != CV_32FC1) {
-    double max_fixed = 0.0;
-    cv::minMaxLoc(disparity, nullptr, &max_fixed);
-    z_of_fixed.resize(static_cast<size_t>(std::max(0.0, max_fixed)) + 1, 0.0);
-    for (size_t k = 1; k < z_of_fixed.size(); ++k) {
-      const double d = k / 16.0 + calibration.cx_offset;
-      z_of_fixed[k] = d > 0.0 ? fb / d : 0.0;
-    }
+  // One pixel format for the loop: OpenCV's fixed point, 1/16 px (float input loses nothing that
+  // matters at 1/16 px; NaN becomes 0 = invalid).
+  cv::Mat fixed;
+  if (disparity.type() == CV_16SC1) {
+    fixed = disparity;
+  } else {
+    disparity.convertTo(fixed, CV_16S, disparity.type() == CV_32FC1 ? 16.0 : 1.0);
+  }
+  double max_fixed = 0.0;
+  cv::minMaxLoc(fixed, nullptr, &max_fixed);
+  std::vector<double> z_of_fixed(static_cast<size_t>(std::max(0.0, max_fixed)) + 1, 0.0);
+  for (size_t k = 1; k < z_of_fixed.size(); ++k) {
+    const double d = k / 16.0 + calibration.cx_offset;
+    z_of_fixed[k] = d > 0.0 ? fb / d : 0.0;
   }
   const double row0 = (mount.height_m - o.min_height_m) * inv_cell;  // row coordinate at up = h
   const double pixel_cells = inv_cell / std::min(calibration.fx, calibration.fy);  // per m of z
@@ -127,25 +132,15 @@ DistanceMap DistanceMapBuilder::Build(const cv::Mat& disparity,
     const double yn = (v - calibration.cy) / calibration.fy;  // Y / Z
     const double forward_per_z = ct - yn * st;
     const double drop_per_z = (st + yn * ct) * inv_cell;  // [cells / m] below the camera
-    const auto* row16 = disparity.ptr<int16_t>(v);
-    const auto* row16u = disparity.ptr<uint16_t>(v);
-    const auto* row32 = disparity.ptr<float>(v);
-    for (int u = 0; u < disparity.cols; ++u) {
-      double z = 0.0;
-      if (disparity.type() == CV_32FC1) {
-        const double d = row32[u] + calibration.cx_offset;
-        if (!(row32[u] > 0.0F) || !(d > 0.0)) continue;
-        z = fb / d;
-      } else {
-        const int k = disparity.type() == CV_16SC1 ? row16[u] : row16u[u];
-        if (k <= 0) continue;
-        z = z_of_fixed[k];
-        if (z <= 0.0) continue;
-      }
+    const auto* row = fixed.ptr<int16_t>(v);
+    for (int u = 0; u < fixed.cols; ++u) {
+      if (row[u] <= 0) continue;
+      const double z = z_of_fixed[row[u]];
+      if (z <= 0.0) continue;
       const double forward = z * forward_per_z;
       if (forward < o.min_depth_m || forward > o.max_depth_m) continue;
       const double rf = row0 - z * drop_per_z;
-      const double cf = col0 + z * lateral_per_z[u] * inv_cell;
+      const double cf = col0 + z * lateral_cells_per_z[u];
       // A pixel covers z/f metres; farther than f * cell it spans more than one cell, and is
       // written to every cell under it so that distant surfaces stay gap-free (else a wall at
       // 4.5 m turns into a lattice of isolated cells).

@@ -170,16 +170,24 @@ struct Peak {
 };
 
 Peak FindPeak(const HoughPlane& plane) {
+  // Two passes: the maximum alone (a branch-free loop the compiler turns into SIMD max), then its
+  // first cell; tracking the index in one loop would keep it scalar, and this scan is most of
+  // the fit's time otherwise.
   const float* v = plane.votes.data();
   const size_t n = plane.votes.size();
-  size_t best = 0;
-  float value = -1.0F;
-  for (size_t i = 0; i < n; ++i) {
-    if (v[i] > value) {
-      value = v[i];
-      best = i;
-    }
+  constexpr size_t kLanes = 8;  // independent maxima: no loop-carried dependency
+  float lane[kLanes];
+  std::fill(lane, lane + kLanes, -1.0F);
+  size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    for (size_t j = 0; j < kLanes; ++j) lane[j] = v[i + j] > lane[j] ? v[i + j] : lane[j];
   }
+  float value = -1.0F;
+  for (; i < n; ++i) value = v[i] > value ? v[i] : value;
+  for (const float l : lane) value = l > value ? l : value;
+  size_t best = 0;
+  while (best < n && v[best] != value) ++best;
+  if (best == n) return {};
   return {static_cast<int>(best % plane.width), static_cast<int>(best / plane.width), value};
 }
 

@@ -23,6 +23,7 @@ LandmarkOptions LandmarkOptions::Load(OptionReader& reader) {
   reader.Get("neck_search_to_m", &o.neck_search_to_m);
   reader.Get("chest_below_neck_m", &o.chest_below_neck_m);
   reader.Get("slice_half_height_m", &o.slice_half_height_m);
+  reader.Get("slice_column_m", &o.slice_column_m);
   reader.Get("max_width_m", &o.max_width_m);
   reader.Get("min_slice_points", &o.min_slice_points);
   reader.Finish();
@@ -41,6 +42,7 @@ void LandmarkOptions::Validate() const {
                 neck_search_to_m);
   RequireInRange(chest_below_neck_m, 0.0, 1.0, kSection, "chest_below_neck_m");
   RequireInRange(slice_half_height_m, 0.0, 0.2, kSection, "slice_half_height_m");
+  RequireInRange(slice_column_m, 0.0, 0.1, kSection, "slice_column_m");
   RequirePositive(max_width_m, kSection, "max_width_m");
   RequireOption(min_slice_points >= 3, kSection, "min_slice_points", "must be >= 3",
                 min_slice_points);
@@ -136,21 +138,25 @@ std::vector<Eigen::Vector2d> LandmarkFinder::Slice(const DistanceMap& map, const
   const int hi =
       std::min(n_rows - 1,
                static_cast<int>(std::floor((height + h - map.min_height) / map.cell - 0.5)) - r0);
-  const int width = cluster.max_col - cluster.min_col + 1;
-  std::vector<double> sum(width, 0.0);
-  std::vector<int> count(width, 0);
+  // Columns are binned `bin` cells wide; each bin gives the mean of its cells.
+  const int bin = std::max(1, static_cast<int>(std::lround(options_.slice_column_m / map.cell)));
+  const int bins = (cluster.max_col - cluster.min_col) / bin + 1;
+  std::vector<double> depth_sum(bins, 0.0);
+  std::vector<double> lateral_sum(bins, 0.0);
+  std::vector<int> count(bins, 0);
   for (int k = lo; k <= hi; ++k) {
     for (int j = row_start[k]; j < row_start[k + 1]; ++j) {
       const int i = cluster.cells[j];
-      const int c = i % map.cols - cluster.min_col;
-      sum[c] += map.depth[i];
-      ++count[c];
+      const int b = (i % map.cols - cluster.min_col) / bin;
+      depth_sum[b] += map.depth[i];
+      lateral_sum[b] += map.Lateral(i % map.cols);
+      ++count[b];
     }
   }
   std::vector<Eigen::Vector2d> points;
-  for (int c = 0; c < width; ++c) {
-    if (count[c] == 0) continue;
-    points.push_back(map.ToRobot(sum[c] / count[c], map.Lateral(c + cluster.min_col)));
+  for (int b = 0; b < bins; ++b) {
+    if (count[b] == 0) continue;
+    points.push_back(map.ToRobot(depth_sum[b] / count[b], lateral_sum[b] / count[b]));
   }
   return points;
 }

@@ -36,6 +36,9 @@ struct LandmarkOptions {
   // the head nearly a cylinder over that band. Measured on 72 rendered single people (2-4 m,
   // every 30 deg): +-2 cm gave 69 within 5 cm / 20 deg with 2 front-back flips, +-5 cm all 72.
   double slice_half_height_m = 0.05;
+  // [m] slice points are the means of columns this wide (at least one cell). 1 cm keeps every
+  // column of the distance map; 2 cm halves the Hough votes.
+  double slice_column_m = 0.01;
   // [m] clusters wider than this (laterally) are furniture or several people merged.
   double max_width_m = 1.2;
   int min_slice_points = 6;  // slices with fewer columns are not fitted
