@@ -13,5 +13,7 @@ using Args = std::vector<std::string>;
 
 int RunDetect(const Args& args, std::ostream& out, std::ostream& err);
 int RunRender(const Args& args, std::ostream& out, std::ostream& err);
+int RunPersonalSpace(const Args& args, std::ostream& out, std::ostream& err);
+int RunLine(const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace stand_in_line::tools

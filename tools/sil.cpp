@@ -13,6 +13,8 @@ constexpr const char* kUsage = R"(usage: sil <command> [options]
 commands:
   detect   detect people in a rectified stereo pair (or a disparity image)
   render   render a stereo pair of a scene with the Bullet ray-cast renderer
+  personal-space  show the personal-space table or fit it to trials (paper §2)
+  line     find the line of people at a point of service and where to join it
 
 Run 'sil <command> --help' for a command's options.
 )";
@@ -34,6 +36,10 @@ int main(int argc, char** argv) {
   try {
     if (command == "detect") return stand_in_line::tools::RunDetect(args, std::cout, std::cerr);
     if (command == "render") return stand_in_line::tools::RunRender(args, std::cout, std::cerr);
+    if (command == "personal-space") {
+      return stand_in_line::tools::RunPersonalSpace(args, std::cout, std::cerr);
+    }
+    if (command == "line") return stand_in_line::tools::RunLine(args, std::cout, std::cerr);
   } catch (const std::exception& e) {
     std::cerr << "sil " << command << ": " << e.what() << "\n";
     return 1;

@@ -94,7 +94,7 @@ DistanceMap DistanceMapBuilder::Build(const cv::Mat& disparity,
   const double ct = std::cos(mount.tilt_rad);
   const double st = std::sin(mount.tilt_rad);
   const double inv_cell = 1.0 / o.cell_size_m;
-  const float merge = static_cast<float>(o.merge_depth_m);
+  const auto merge = static_cast<float>(o.merge_depth_m);
   // Per column: left/Z; per row: forward/Z and drop/Z, so each pixel costs a depth and three
   // multiplications; depths come from a table indexed by the fixed-point disparity.
   std::vector<double> lateral_cells_per_z(disparity.cols);

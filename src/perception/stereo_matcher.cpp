@@ -38,8 +38,8 @@ double Correlation(const cv::Mat& l, const cv::Mat& r, int x, int y, int h, doub
   double slr = 0.0;
   int n = 0;
   for (int dy = -h; dy <= h; ++dy) {
-    const float* lr = l.ptr<float>(y + dy);
-    const float* rr = r.ptr<float>(y + dy);
+    const auto* lr = l.ptr<float>(y + dy);
+    const auto* rr = r.ptr<float>(y + dy);
     for (int dx = -h; dx <= h; ++dx) {
       const double xr = x + dx - d;
       const int i0 = static_cast<int>(std::floor(xr));

@@ -94,7 +94,9 @@ TEST(Clustering, EqualsBruteForceEuclideanClustering) {
       changed = false;
       for (size_t i = 0; i < cells.size(); ++i) {
         for (size_t j = 0; j < cells.size(); ++j) {
-          const double dr = (cells[i] / 30 - cells[j] / 30) * 0.01;
+          const int row_i = cells[i] / 30;  // row of a 30-column map
+          const int row_j = cells[j] / 30;
+          const double dr = (row_i - row_j) * 0.01;
           const double dc = (cells[i] % 30 - cells[j] % 30) * 0.01;
           const double dd = m.depth[cells[i]] - m.depth[cells[j]];
           if (dr * dr + dc * dc + dd * dd <= 0.05 * 0.05 && label[j] > label[i]) {

@@ -28,7 +28,7 @@ std::vector<Eigen::Vector2d> VisibleArc(const Eigen::Vector2d& c, double theta, 
     const Eigen::Vector2d normal = rot * normal_local;
     if (normal.dot(kCamera - p) <= 0.0) continue;  // on the far side
     const Eigen::Vector2d ray = p.normalized();
-    points.push_back(p + ray * (noise > 0.0 ? n(rng) : 0.0));  // depth noise along the ray
+    points.emplace_back(p + ray * (noise > 0.0 ? n(rng) : 0.0));  // depth noise along the ray
   }
   return points;
 }
