@@ -192,11 +192,11 @@ void CountPeople(benchmark::State& state, const Frame& frame, size_t found, size
 // ---------------------------------------------------------------------------------------------
 // 1. Stages
 
-void BM_StereoSgbm(benchmark::State& state) {
+void RunStereo(benchmark::State& state, const char* algorithm) {
   const Frame* f = GetFrame(state);
   if (f == nullptr) return;
   auto options = Options().stereo;
-  options.algorithm = "sgbm";
+  options.algorithm = algorithm;
   const p::StereoMatcher matcher(options);
   const int n = options.DisparitiesFor(f->calibration);
   for (auto _ : state) {
@@ -205,18 +205,8 @@ void BM_StereoSgbm(benchmark::State& state) {
   }
 }
 
-void BM_StereoBm(benchmark::State& state) {
-  const Frame* f = GetFrame(state);
-  if (f == nullptr) return;
-  auto options = Options().stereo;
-  options.algorithm = "bm";
-  const p::StereoMatcher matcher(options);
-  const int n = options.DisparitiesFor(f->calibration);
-  for (auto _ : state) {
-    cv::Mat disparity = matcher.Compute(f->left, f->right, n);
-    benchmark::DoNotOptimize(disparity.data);
-  }
-}
+void BM_StereoSgbm(benchmark::State& state) { RunStereo(state, "sgbm"); }
+void BM_StereoBm(benchmark::State& state) { RunStereo(state, "bm"); }
 
 void BM_DistanceMap(benchmark::State& state) {
   const Frame* f = GetFrame(state);

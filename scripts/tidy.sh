@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Runs clang-tidy (.clang-tidy) over the project's C++ sources with build/compile_commands.json;
+# exits non-zero on any finding. Configure first (scripts/test.sh does).
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+cd "${SIL_ROOT}"
+[[ -f "${SIL_BUILD}/compile_commands.json" ]] || { echo "tidy.sh: configure first (scripts/test.sh)" >&2; exit 2; }
+dirs=()
+for d in src tools test bench nodes; do [[ -d "${d}" ]] && dirs+=("${d}"); done
+mapfile -t files < <(find "${dirs[@]}" -name '*.cpp' | sort)
+status=0
+printf '%s\n' "${files[@]}" | xargs -P "$(nproc)" -n 4 clang-tidy -p "${SIL_BUILD}" --quiet \
+  >"${SIL_BUILD}/tidy.log" 2>/dev/null || status=1
+if grep -E "(warning|error):" "${SIL_BUILD}/tidy.log"; then exit 1; fi
+[[ ${status} -eq 0 ]] || { echo "clang-tidy failed (see ${SIL_BUILD}/tidy.log)" >&2; exit 1; }
+echo "clang-tidy: ${#files[@]} files clean"
