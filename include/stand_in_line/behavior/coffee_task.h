@@ -1,0 +1,143 @@
+#pragma once
+
+// The coffee errand of Table 2 (paper §4), as one state machine on top of StandInLine:
+//
+//   WaitForOrder ─► NavigateToCounter ─► StandInLine ─► PlaceOrder ─► WaitForCup ─► Thank
+//                                                     ─► NavigateBack ─► Announce ─► Done
+//
+// Every state but WaitForOrder has a time-out; any failure ends in Failed with a reason naming
+// the state. No clock and no ROS: the caller hands in time, sensing and the events of the
+// navigation and speech modules, and carries out the requests.
+
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "stand_in_line/behavior/cup_detector.h"
+#include "stand_in_line/behavior/stand_in_line.h"
+#include "stand_in_line/common/options.h"
+#include "stand_in_line/social/personal_space.h"
+
+namespace stand_in_line::behavior {
+
+struct CoffeeTimeouts {
+  // [s] per state (chosen: navigation across a building floor at 20 cm/s, §5, takes minutes;
+  // speech takes seconds; an attendant takes a minute or two to pour a coffee).
+  double navigate_to_counter_s = 600;
+  double stand_in_line_s = 1800;
+  double place_order_s = 30;
+  double wait_for_cup_s = 240;
+  double thank_s = 30;
+  double navigate_back_s = 600;
+  double announce_s = 30;
+
+  static CoffeeTimeouts Load(OptionReader& reader);
+  void Validate() const;
+};
+
+struct CoffeeTaskOptions {
+  std::string order_text = "Hello. One cup of coffee, please.";
+  std::string thank_text = "Thank you. Please put it on my tab.";  // §4: "on its tab"
+  std::string announce_text = "I am back with your coffee.";
+  // [rad] camera tilt that views the cup holder on the robot's front (chosen for a head about
+  // 1 m above a holder 0.4 m ahead: atan(1.0 / 0.4) ~ 68 deg down).
+  double cup_tilt_rad = -1.19;
+  // [s] wait after the tilt request before taking the reference image (a pan/tilt unit moves
+  // ~1 rad/s; 1.5 s leaves it time to stop).
+  double tilt_settle_s = 1.5;
+  CupDetectorOptions cup_detector;
+  CoffeeTimeouts timeouts;
+
+  // Keys as the member names; `cup_detector` and `timeouts` are sections.
+  static CoffeeTaskOptions Load(OptionReader& reader);
+  void Validate() const;
+};
+
+struct Order {
+  social::Pose2 user;  // map frame: where the order was given; the robot brings the cup here
+  std::string item = "coffee";
+};
+
+struct CoffeeTaskInput {
+  StandInLineInput sensing;         // time [s], robot pose, people, range readings, answer, servers
+  std::optional<Order> order;       // an order arrived this cycle (used in WaitForOrder)
+  bool navigation_arrived = false;  // the navigation goal has been reached
+  bool navigation_failed = false;   // navigation gave up on the goal
+  bool speech_done = false;         // the last speech request has been spoken
+  cv::Mat camera;                   // a camera frame this cycle (empty = none)
+};
+
+enum class CoffeeState {
+  kWaitForOrder,
+  kNavigateToCounter,
+  kStandInLine,
+  kPlaceOrder,
+  kWaitForCup,
+  kThank,
+  kNavigateBack,
+  kAnnounce,
+  kDone,
+  kFailed,
+};
+const char* ToString(CoffeeState state);
+
+struct CoffeeTaskOutput {
+  std::optional<social::Pose2> goal;  // motion / navigation goal, map frame
+  std::optional<Velocity> velocity;   // direct velocity command (in line)
+  std::optional<PanTilt> pan_tilt;
+  std::optional<std::string> speech;  // say this (once)
+  CoffeeState state = CoffeeState::kWaitForOrder;
+  std::string state_name;
+  std::string reason;
+  bool done = false;
+  bool failed = false;
+  std::optional<StandInLineOutput> line;  // the stand-in-line step, while in line
+  double cup_changed_fraction = 0;        // the last frame's changed fraction, waiting for the cup
+};
+
+class CoffeeTask {
+ public:
+  // Throws OptionError on bad options.
+  CoffeeTask(CoffeeTaskOptions options, StandInLine line);
+
+  CoffeeTaskOutput Step(const CoffeeTaskInput& in);
+
+  CoffeeState state() const { return state_; }
+  const std::string& reason() const { return reason_; }
+  const StandInLine& line() const { return line_; }
+
+ private:
+  using Handler = void (CoffeeTask::*)(const CoffeeTaskInput&, CoffeeTaskOutput*);
+
+  void WaitForOrder(const CoffeeTaskInput& in, CoffeeTaskOutput* out);
+  void NavigateToCounter(const CoffeeTaskInput& in, CoffeeTaskOutput* out);
+  void StandInLineStep(const CoffeeTaskInput& in, CoffeeTaskOutput* out);
+  void PlaceOrder(const CoffeeTaskInput& in, CoffeeTaskOutput* out);
+  void WaitForCup(const CoffeeTaskInput& in, CoffeeTaskOutput* out);
+  void Thank(const CoffeeTaskInput& in, CoffeeTaskOutput* out);
+  void NavigateBack(const CoffeeTaskInput& in, CoffeeTaskOutput* out);
+  void Announce(const CoffeeTaskInput& in, CoffeeTaskOutput* out);
+  void Finished(const CoffeeTaskInput& in, CoffeeTaskOutput* out);
+
+  static Handler HandlerOf(CoffeeState state);
+  double TimeoutOf(CoffeeState state) const;
+  void Enter(CoffeeState state, double time, std::string reason);
+  // Says `text` once on entering the state; true once it has been spoken.
+  bool Say(const std::string& text, const CoffeeTaskInput& in, CoffeeTaskOutput* out);
+  // Sends `goal` to navigation; true once it reports arrival (a failure fails the task).
+  bool Navigate(const social::Pose2& goal, const char* what, const CoffeeTaskInput& in,
+                CoffeeTaskOutput* out);
+
+  CoffeeTaskOptions options_;
+  StandInLine line_;
+  CupDetector cup_;
+  CoffeeState state_ = CoffeeState::kWaitForOrder;
+  std::string reason_ = "waiting for an order";
+  double entered_ = 0;
+  bool started_ = false;
+  bool requested_ = false;  // this state's speech / goal has been sent
+  Order order_;
+};
+
+}  // namespace stand_in_line::behavior

@@ -1,0 +1,70 @@
+#pragma once
+
+// What the range sensors say is straight ahead of the robot (paper §3.2): the sonar ring and the
+// laser strip at leg height track the person in front; the shape of the laser returns tells the
+// counter (a smooth surface) from a person (legs).
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stand_in_line/common/options.h"
+
+namespace stand_in_line::behavior {
+
+// One sonar transducer's reading: range [m] from the base_link origin along `bearing` [rad,
+// base_link frame, CCW from the front]. A transducer without an echo reports its maximum range.
+struct SonarReading {
+  double bearing = 0;
+  double range = 0;
+};
+
+struct RangeReadings {
+  std::vector<SonarReading> sonar;     // the ring (24 transducers on Xavier, §4)
+  std::vector<Eigen::Vector2d> laser;  // [m] returns of the laser strip at leg height, base_link
+};
+
+struct FrontOptions {
+  // [rad] half-width of the "in front" cone: half of the laser strip's 30 deg field of view
+  // (paper §4); a person straight ahead at 0.7 m fills about +-12 deg.
+  double cone_rad = 0.2617993877991494;
+  // [m] returns beyond this are not "in front": three in-between queue spacings (0.73 m each with
+  // data/personal_space.yaml) plus the robot's radius; farther away nobody is being followed.
+  double max_range_m = 2.5;
+  // [m] neighbouring laser returns farther apart than this belong to different objects. A laser
+  // strip with 0.5 deg steps spaces returns 2 cm apart at 2.5 m; the gap between two legs is
+  // about 8 cm.
+  double cluster_gap_m = 0.05;
+  // [m] the nearest object is the counter when a straight line fits its returns with at most this
+  // rms residual ("smooth enough", §3.2): a counter front is flat to ~5 mm and the laser adds
+  // ~5 mm of noise; a leg (a 6 cm radius arc) leaves 1 cm or more.
+  double counter_max_residual_m = 0.01;
+  // [m] ... and its returns span at least this much: a leg is at most 15 cm wide, while the cone
+  // spans 29 cm of a counter even at the stop distance (0.55 m).
+  double counter_min_extent_m = 0.2;
+
+  static FrontOptions Load(OptionReader& reader);
+  void Validate() const;
+};
+
+enum class FrontKind { kNothing, kPerson, kCounter };
+const char* ToString(FrontKind kind);
+
+struct FrontObservation {
+  FrontKind kind = FrontKind::kNothing;
+  // [m] nearest return in the cone (sonar or laser) from the base_link origin; infinity if none.
+  double range = std::numeric_limits<double>::infinity();
+  // Line fit over the nearest laser object (0 when there are fewer than two returns).
+  double residual = 0;  // [m] rms distance of its returns to the fitted line
+  double extent = 0;    // [m] span of its returns along the fitted line
+  int objects = 0;      // laser objects (clusters) in the cone
+};
+
+// Classifies what is ahead: the nearest laser object is the counter when smooth and wide enough,
+// otherwise a person; sonar echoes in the cone without laser returns are a person (something to
+// keep one's distance from). Nothing within max_range_m is kNothing.
+FrontObservation ObserveFront(const RangeReadings& readings, const FrontOptions& options);
+
+}  // namespace stand_in_line::behavior
