@@ -64,6 +64,9 @@ std::vector<perception::DetectedPerson> ReadPeople(const std::string& path) {
     const nlohmann::json doc = nlohmann::json::parse(file);
     const nlohmann::json& array = doc.is_object() ? doc.at("people") : doc;
     if (!array.is_array()) throw std::runtime_error("\"people\" is not an array");
+    // Nobody detected is no line to find: a caller who wants the empty answer (stand at the point
+    // of service) uses the library; on the command line it is most likely a wrong file.
+    if (array.empty()) throw std::runtime_error("\"people\" is empty: no one to form a line");
     return perception::PeopleFromJson(array);
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error("people file '" + path + "': " + e.what());

@@ -82,7 +82,7 @@ DistanceMap DistanceMapBuilder::Build(const cv::Mat& disparity,
   map.rows = static_cast<int>(std::ceil((o.max_height_m - o.min_height_m) / o.cell_size_m));
   map.cols = static_cast<int>(std::ceil(2.0 * o.lateral_half_width_m / o.cell_size_m));
   map.depth.assign(static_cast<size_t>(map.rows) * map.cols, 0.0F);
-  std::vector<uint16_t> count(map.depth.size(), 0);
+  std::vector<uint8_t> count(map.depth.size(), 0);  // pixels averaged per cell, saturating
 
   // Eq. 1 with the paper's (y_i + f) written as the pinhole's y_i: the paper measures depth from
   // the image plane, f metres behind the lens, which is below a millimetre and meaningless when
@@ -125,7 +125,8 @@ DistanceMap DistanceMapBuilder::Build(const cv::Mat& disparity,
       cell = f;  // first or nearer surface
       count[i] = 1;
     } else if (f <= cell + merge) {
-      cell += (f - cell) / static_cast<float>(++count[i]);  // same surface: running mean
+      if (count[i] < 255) ++count[i];
+      cell += (f - cell) / static_cast<float>(count[i]);  // same surface: running mean
     }
   };
   for (int v = 0; v < disparity.rows; ++v) {

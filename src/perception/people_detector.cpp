@@ -101,9 +101,9 @@ void PeopleDetector::Run(DetectionResult* result, const StereoCalibration& calib
     timing.emplace_back(stage, 1e3 * (now - t));
     t = now;
   };
-  const DistanceMap raw = builder_.Build(result->disparity, calibration, mount);
+  DistanceMap map = builder_.Build(result->disparity, calibration, mount);
   lap("distance_map");
-  const DistanceMap map = smoother_.Smooth(raw);
+  smoother_.SmoothInPlace(&map);
   lap("smoothing");
   const auto clusters = clusterer_.Extract(map);
   result->clusters = static_cast<int>(clusters.size());

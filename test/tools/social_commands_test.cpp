@@ -63,15 +63,19 @@ TEST_F(SocialCommands, LinePrintsTheDocumentedJson) {
   EXPECT_FALSE(plot.empty());
 }
 
-TEST_F(SocialCommands, LineAcceptsABareArrayAndAnEmptyOne) {
-  Write("empty.json", "[]");
-  const auto run = RunSil("line --people " + Path("empty.json") + " --service 1,2 --direction 0");
+TEST_F(SocialCommands, LineAcceptsABareArrayAndRejectsAnEmptyOne) {
+  Write("bare.json", R"([{"x": 1.5, "y": 2.0, "facing": 3.14159}])");
+  const auto run = RunSil("line --people " + Path("bare.json") + " --service 1,2 --direction 0");
   ASSERT_EQ(run.code, 0) << run.err;
   const auto j = nlohmann::json::parse(run.out);
-  EXPECT_TRUE(j["line"].empty());
-  EXPECT_TRUE(j["end"].is_null());
-  EXPECT_DOUBLE_EQ(j["join"]["x"].get<double>(), 1.0);
-  EXPECT_DOUBLE_EQ(j["join"]["y"].get<double>(), 2.0);
+  EXPECT_EQ(j["line"], nlohmann::json::array({0}));
+  EXPECT_EQ(j["end"], 0);
+  Write("empty.json", "[]");
+  ExpectOneLineError("line --people " + Path("empty.json") + " --service 1,2 --direction 0",
+                     "empty");
+  Write("empty_object.json", R"({"people": []})");
+  ExpectOneLineError("line --people " + Path("empty_object.json") + " --service 1,2 --direction 0",
+                     "empty");
 }
 
 TEST_F(SocialCommands, LineBadInputIsOneLineAndNonZero) {

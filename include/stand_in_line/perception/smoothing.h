@@ -31,6 +31,8 @@ class Smoother {
   //    max_gap of each other; so a single-cell hole inside a surface is filled, while a gap
   //    between two people at different depths stays empty.
   DistanceMap Smooth(const DistanceMap& in) const;
+  // The same pass, writing into `map` (no second grid: cheaper in a pipeline).
+  void SmoothInPlace(DistanceMap* map) const;
 
   const SmoothingOptions& options() const { return options_; }
 
