@@ -6,10 +6,14 @@ export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
 SIL_BUILD="${SIL_ROOT}/build"
 export ROS_HOME="${SIL_BUILD}/ros_home"
 
+# Configures and builds the given make targets into build/, logging to build/logs/; on failure
+# prints the log's tail.
 sil_configure_and_build() {
-  # $@: make targets
+  local logs="${SIL_BUILD}/logs"
+  mkdir -p "${logs}"
   cmake -S "${SIL_ROOT}" -B "${SIL_BUILD}" -DCMAKE_BUILD_TYPE=Release \
-    -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 >"${SIL_BUILD}.configure.log" 2>&1 \
-    || { cat "${SIL_BUILD}.configure.log"; echo "configure failed" >&2; return 1; }
-  make -C "${SIL_BUILD}" -j"$(nproc)" "$@"
+    -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+    >"${logs}/configure.log" 2>&1 || { tail -40 "${logs}/configure.log"; echo "configure failed" >&2; return 1; }
+  make -C "${SIL_BUILD}" -j"$(nproc)" "$@" >"${logs}/build.log" 2>&1 ||
+    { tail -60 "${logs}/build.log"; echo "build failed (${logs}/build.log)" >&2; return 1; }
 }

@@ -4,7 +4,7 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 "${SIL_ROOT}/scripts/deps.sh"
-sil_configure_and_build sil >"${SIL_BUILD}.build.log" 2>&1 || { tail -50 "${SIL_BUILD}.build.log"; exit 1; }
+sil_configure_and_build sil
 sample="${SIL_ROOT}/data/samples/two_people"
 "${SIL_BUILD}/devel/lib/stand_in_line/sil" detect --left "${sample}/left.png" \
   --right "${sample}/right.png" --calib "${sample}" --camera-height 1.4 \

@@ -4,7 +4,7 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 "${SIL_ROOT}/scripts/deps.sh"
-sil_configure_and_build all tests >"${SIL_BUILD}.build.log" 2>&1 || { tail -80 "${SIL_BUILD}.build.log"; exit 1; }
+sil_configure_and_build all tests
 rm -rf "${SIL_BUILD}/test_results"
 cd "${SIL_BUILD}"
 status=0
