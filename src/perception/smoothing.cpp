@@ -53,7 +53,7 @@ void Smoother::SmoothInPlace(DistanceMap* map) const {
   // Row r is rewritten in place; the unsmoothed rows r - 1 and r are kept in two row buffers and
   // row r + 1 is still unsmoothed in the map, so every result reads only input values.
   std::vector<float> above(map->depth.begin(), map->depth.begin() + cols);
-  std::vector<float> centre(map->depth.begin() + cols, map->depth.begin() + 2 * cols);
+  std::vector<float> centre(map->depth.begin() + cols, map->depth.begin() + 2L * cols);
   for (int r = 1; r + 1 < map->rows; ++r) {
     const float* up = above.data();
     const float* mid = centre.data();

@@ -35,7 +35,7 @@ RangeReadings Legs(double x) {
       const double d2 = c.squaredNorm() - along * along;
       if (d2 <= 0.06 * 0.06) best = std::min(best, along - std::sqrt(0.06 * 0.06 - d2));
     }
-    if (std::isfinite(best)) r.laser.push_back(best * u);
+    if (std::isfinite(best)) r.laser.emplace_back(best * u);
   }
   return r;
 }
