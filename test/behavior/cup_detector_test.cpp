@@ -10,15 +10,15 @@
 namespace stand_in_line::behavior {
 namespace {
 
-// Real camera images: the OpenCV stereo-calibration chessboard sequence, kept in shared/ beside
-// the clone. left01 and left02 are two shots of the board held differently (the scene changed).
-const std::string kData = SIL_SOURCE_DIR "/../shared/data/real/opencv_stereo_chessboard/";
+// Real camera images: two frames of OpenCV's stereo-calibration chessboard sequence
+// (test/data/real/README.md). left01 and left02 are two shots of the board held differently
+// (the scene changed).
+const std::string kData = SIL_SOURCE_DIR "/test/data/real/";
 
 cv::Mat Load(const std::string& name) {
   const std::string path = kData + name;
   if (!std::filesystem::exists(path)) {
-    ADD_FAILURE() << "missing real test image " << path
-                  << " (expected shared/ beside the clone: shared/data/real/...)";
+    ADD_FAILURE() << "missing real test image " << path;
     return {};
   }
   cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
