@@ -24,5 +24,4 @@
   <test_depend>benchmark</test_depend>
   <test_depend>libpcl-all-dev</test_depend>
   <test_depend>clang-format</test_depend>
-  <test_depend>imagemagick</test_depend>
 </package>

@@ -18,7 +18,6 @@ declare -A APT=(
   [benchmark]="libbenchmark-dev"
   [libpcl-all-dev]="libpcl-dev"
   [clang-format]="clang-format"
-  [imagemagick]="imagemagick"
 )
 # The toolchain itself, which package.xml does not name.
 TOOLCHAIN="cmake make g++ pkg-config"
