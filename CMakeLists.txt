@@ -16,6 +16,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Bullet REQUIRED)
+find_package(urdfdom REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -39,8 +40,8 @@ target_compile_options(stand_in_line_core PRIVATE ${SIL_WARNINGS})
 file(GLOB SIL_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
 add_library(stand_in_line_sim ${SIL_SIM_SOURCES})
 target_include_directories(stand_in_line_sim PUBLIC include)
-target_include_directories(stand_in_line_sim SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
-target_link_libraries(stand_in_line_sim PUBLIC stand_in_line_core ${BULLET_LIBRARIES})
+target_include_directories(stand_in_line_sim SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(stand_in_line_sim PUBLIC stand_in_line_core ${BULLET_LIBRARIES} urdfdom::urdfdom_model)
 target_compile_options(stand_in_line_sim PRIVATE ${SIL_WARNINGS})
 
 # --- the CLI ----------------------------------------------------------------------------------
@@ -54,7 +55,7 @@ install(TARGETS stand_in_line_core stand_in_line_sim
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS sil RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-install(DIRECTORY config data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config data urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # --- benchmarks -------------------------------------------------------------------------------
 # The accuracy sweep (bench/detection_accuracy.cpp) needs only the libraries.

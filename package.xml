@@ -19,6 +19,7 @@
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json3-dev</depend>
   <depend>bullet</depend>
+  <depend>urdfdom</depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>

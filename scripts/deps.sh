@@ -14,6 +14,7 @@ declare -A APT=(
   [yaml-cpp]="libyaml-cpp-dev"
   [nlohmann-json3-dev]="nlohmann-json3-dev"
   [bullet]="libbullet-dev"
+  [urdfdom]="liburdfdom-dev"
   [gtest]="libgtest-dev googletest"
   [benchmark]="libbenchmark-dev"
   [libpcl-all-dev]="libpcl-dev"
