@@ -1,0 +1,134 @@
+#pragma once
+
+// People queueing the way the paper models it (§2): each person in line keeps a distance to the
+// one ahead between their closest and farthest personal-space distance (a person-to-person
+// fraction of the way between the two), faces roughly towards them, and walks up when the line
+// moves. The head walks to the service pose, is served for a service time and then leaves.
+// Bystanders stand still and sometimes turn. The robot, when in line, counts as a member: the
+// person behind it keeps their distance from the robot's pose (the same personal space for all,
+// as the paper assumes).
+//
+// Deterministic: time is handed in (Step), randomness comes from the seed only.
+
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stand_in_line/common/options.h"
+#include "stand_in_line/sim/body.h"
+#include "stand_in_line/social/personal_space.h"
+
+namespace stand_in_line::sim {
+
+class World;
+
+struct CrowdOptions {
+  double walking_speed_mps = 1.0;  // [m/s] people walk at most this fast
+  // Each person draws a fraction uniformly in [min, max] (within [0, 1]) and keeps
+  // closest + fraction * (farthest - closest) to the one ahead.
+  double spacing_fraction_min = 0.0;
+  double spacing_fraction_max = 1.0;
+  double facing_jitter_deg = 10.0;  // [deg] each person faces the one ahead +- up to this
+  double service_time_min_s = 5.0;  // [s] the head's service time is drawn from [min, max]
+  double service_time_max_s = 15.0;
+  double bystander_turn_rate_hz = 0.1;   // [1/s] mean rate of a bystander's turns (Poisson)
+  double bystander_turn_max_deg = 90.0;  // [deg] a turn is uniform in +- this
+  double leave_distance_m = 3.0;  // [m] a served person walks this far sideways, then is gone
+
+  // Keys as the member names; unknown keys and bad values throw OptionError naming the key.
+  static CrowdOptions Load(OptionReader& reader);
+  void Validate() const;
+};
+
+// Where the line forms.
+struct ServiceLine {
+  social::Pose2 service;  // where the served customer stands, yaw = facing the counter
+  double direction = 0;   // [rad] the line extends from the service position in this direction
+  // Optional polyline [m] the line follows after the service position (the service position is
+  // its implicit first point); the last segment is extended indefinitely. Empty = a straight
+  // line along `direction`.
+  std::vector<Eigen::Vector2d> path;
+};
+
+class Crowd {
+ public:
+  // Throws OptionError for bad options or personal space.
+  Crowd(CrowdOptions options, social::PersonalSpace space, ServiceLine line, std::uint32_t seed);
+
+  // Adds a person at spec's pose who walks to the end of the line and joins it. Returns the
+  // person's index (0, 1, ... in order of adding, bystanders included).
+  int AddToLine(const PersonSpec& spec);
+  // Adds a bystander standing at `pose` (spec's pose is ignored). Returns the index.
+  int AddBystander(const PersonSpec& spec, const social::Pose2& pose);
+
+  // The robot's pose (nullopt = not in the scene) and whether it stands in line, holding
+  // `robot_place` = the number of people ahead of it (0 = the robot is at the head; clamped to
+  // the line's length). The place decreases by one whenever a served person ahead leaves (see
+  // RobotPlace()).
+  void SetRobot(std::optional<social::Pose2> robot_pose, bool robot_in_line, int robot_place);
+
+  // Advances the crowd from time t to t + dt [s]. Throws std::invalid_argument for dt < 0.
+  void Step(double t, double dt);
+
+  // SetPersonPose for everyone: crowd person i is world person i. Throws std::invalid_argument
+  // when the world has fewer people than the crowd.
+  void ApplyTo(World* world) const;
+  // Adds everyone (in their current poses) to `world`, which must have no people yet.
+  void AddTo(World* world) const;
+
+  // Person indices in line, head first (the robot is not listed; leaving people are not).
+  std::vector<int> LineOrder() const;
+  int RobotPlace() const { return robot_place_; }
+
+  int NumPeople() const { return static_cast<int>(people_.size()); }
+  PersonSpec Spec(int index) const;  // current pose included
+  social::Pose2 Pose(int index) const;
+  bool IsBystander(int index) const;
+  bool IsBeingServed(int index) const;  // the head, at the service pose, service running
+  bool IsGone(int index) const;         // served, walked away and moved out of the scene
+  double SpacingFraction(int index) const;
+  double FacingJitter(int index) const;  // [rad] offset of the facing from the one ahead
+
+  // Where gone people are put: far outside any scene.
+  static constexpr double kGoneDistance = 1000.0;  // [m]
+
+ private:
+  enum class Role { kLine, kBystander, kLeaving, kGone };
+  struct Member {
+    PersonSpec spec;
+    Role role = Role::kLine;
+    double fraction = 0.5;
+    double jitter = 0;
+    bool serving = false;
+    double service_end = 0;
+    Eigen::Vector2d exit = Eigen::Vector2d::Zero();
+  };
+
+  const Member& At(int index) const;
+  double Uniform(double lo, double hi);
+  // Arc length of the point of the path closest to p.
+  double Project(const Eigen::Vector2d& p) const;
+  Eigen::Vector2d PointAt(double s) const;
+  // The first point on the path beyond p's projection at Euclidean distance d from p.
+  Eigen::Vector2d BehindOnPath(const Eigen::Vector2d& p, double d) const;
+  // The standing pose of `m` behind `ahead`.
+  social::Pose2 StandBehind(const Member& m, const social::Pose2& ahead) const;
+  void WalkTowards(Member* m, const Eigen::Vector2d& target, double stand_yaw, double dt) const;
+
+  CrowdOptions options_;
+  social::PersonalSpace space_;
+  ServiceLine line_geometry_;
+  std::vector<Eigen::Vector2d> path_;  // service position first, a long tail appended
+  std::mt19937 rng_;
+  std::vector<Member> people_;
+  std::vector<int> line_;  // person indices, head first
+  std::optional<social::Pose2> robot_pose_;
+  bool robot_in_line_ = false;
+  int robot_place_ = 0;
+};
+
+}  // namespace stand_in_line::sim

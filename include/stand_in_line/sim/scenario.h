@@ -1,0 +1,97 @@
+#pragma once
+
+// A scenario for the simulator's headless trials (issue 4 part 2), read from YAML through
+// OptionReader: every key is validated, an unknown key or a bad value is an OptionError naming
+// the file and the key ("s.yaml: service_points[0].people_in_line: ..."). Keys:
+//
+//   map: data/maps/foyer.yaml      # required; map_server YAML (see navigation/occupancy_map.h).
+//                                  # Relative paths: against the scenario's folder first, then
+//                                  # the package root (the nearest folder above with package.xml)
+//   service_points:                # required, at least one
+//     - name: kiosk                # required, unique
+//       pose: [x, y, yaw]          # required; the served customer, facing the counter [m, rad]
+//       line_direction: yaw        # optional [rad]; default pose yaw + pi (away from the counter)
+//       line_path: [[x, y], ...]   # optional polyline the line follows, >= 2 points
+//       people_in_line: 3          # optional, 0..20, default 0
+//       service_time_s: [8, 25]    # optional uniform range, 0 < lo <= hi; default [8, 25]
+//       feeds: [kiosk, kiosk2]     # optional: the servers this line feeds (names of service
+//       points)
+//   arrivals: {rate_per_min: 1.0, start_s: 5}   # optional; rate >= 0 (0 = none), start >= 0
+//   bystanders: [[x, y, yaw], ...]              # optional
+//   people: {height_m: [1.55, 1.95], girth: [0.9, 1.15], backward_fraction: 0.1,
+//            facing_jitter_deg: 15, heads: [plain, bald, hat, upswept]}   # optional, these
+//            defaults
+//   lighting: normal               # normal | harsh
+//   robot: {start: [x, y, yaw]}    # required
+//   task: line                     # line | coffee
+//   time_limit_s: 600              # > 0
+//   seed: 1                        # integer >= 0
+//
+// Every position (service points, line_path points, bystanders, robot.start) must lie on a free
+// cell of the map. Angles are in radians, in the scene frame (REP-103).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stand_in_line/common/options.h"
+#include "stand_in_line/navigation/occupancy_map.h"
+#include "stand_in_line/sim/body.h"
+#include "stand_in_line/social/personal_space.h"
+
+namespace stand_in_line::sim {
+
+struct ServicePointSpec {
+  std::string name;
+  social::Pose2 pose;
+  double line_direction = 0.0;             // [rad]
+  std::vector<Eigen::Vector2d> line_path;  // empty = straight along line_direction
+  int people_in_line = 0;
+  double service_time_min_s = 8.0;
+  double service_time_max_s = 25.0;
+  std::vector<std::string> feeds;  // empty = feeds only itself
+};
+
+struct ArrivalSpec {
+  double rate_per_min = 0.0;  // 0 = no arrivals
+  double start_s = 0.0;
+};
+
+struct PeopleVariation {
+  double height_min_m = 1.55, height_max_m = 1.95;
+  double girth_min = 0.9, girth_max = 1.15;
+  double backward_fraction = 0.1;
+  double facing_jitter_deg = 15.0;
+  std::vector<HeadType> heads = {HeadType::kPlain, HeadType::kBald, HeadType::kHat,
+                                 HeadType::kUpswept};
+};
+
+enum class Lighting { kNormal, kHarsh };
+enum class Task { kLine, kCoffee };
+
+struct Scenario {
+  std::string map_path;  // resolved
+  navigation::OccupancyMap map;
+  std::vector<ServicePointSpec> service_points;
+  ArrivalSpec arrivals;
+  std::vector<social::Pose2> bystanders;
+  PeopleVariation people;
+  Lighting lighting = Lighting::kNormal;
+  social::Pose2 robot_start;
+  Task task = Task::kLine;
+  double time_limit_s = 600.0;
+  std::uint64_t seed = 1;
+
+  // Index of the service point named `name`, or -1.
+  int FindServicePoint(const std::string& name) const;
+
+  // Reads a scenario file; throws OptionError naming the file and the key.
+  static Scenario Load(const std::string& path);
+  // From YAML text; relative map paths resolve against `base_dir`, then the package root above it.
+  static Scenario FromString(const std::string& text, const std::string& where,
+                             const std::string& base_dir);
+};
+
+}  // namespace stand_in_line::sim

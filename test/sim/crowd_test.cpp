@@ -1,0 +1,296 @@
+#include "stand_in_line/sim/crowd.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "stand_in_line/perception/person.h"
+#include "stand_in_line/sim/world.h"
+
+namespace stand_in_line::sim {
+namespace {
+
+constexpr double kDt = 0.05;   // [s]
+constexpr double kTol = 1e-3;  // [m]
+
+// The counter is at +x; the served customer stands at (5, 0) facing it; the line extends
+// back towards -x.
+ServiceLine Line() {
+  ServiceLine line;
+  line.service = {5.0, 0.0, 0.0};
+  line.direction = M_PI;
+  return line;
+}
+
+CrowdOptions LongService() {
+  CrowdOptions o;
+  o.service_time_min_s = 1000.0;
+  o.service_time_max_s = 1000.0;
+  return o;
+}
+
+PersonSpec At(double x, double y) {
+  PersonSpec s;
+  s.x = x;
+  s.y = y;
+  return s;
+}
+
+double AngleTo(const social::Pose2& from, const social::Pose2& to) {
+  return std::atan2(to.y - from.y, to.x - from.x);
+}
+
+void Advance(Crowd* crowd, double* t, double seconds) {
+  const int steps = static_cast<int>(std::lround(seconds / kDt));
+  for (int i = 0; i < steps; ++i) {
+    crowd->Step(*t, kDt);
+    *t += kDt;
+  }
+}
+
+// `person` stands behind `ahead` at a distance between the closest and farthest distance for the
+// two poses, facing `ahead` within the jitter (their own drawn offset).
+void ExpectSettledBehind(const Crowd& crowd, const social::Pose2& ahead, int person,
+                         const CrowdOptions& o) {
+  const social::PersonalSpace space = social::PersonalSpace::Default();
+  const social::Pose2 me = crowd.Pose(person);
+  const double gap = std::hypot(me.x - ahead.x, me.y - ahead.y);
+  EXPECT_GE(gap, social::ClosestDistance(space, me, ahead) - kTol) << "person " << person;
+  EXPECT_LE(gap, social::FarthestDistance(space, me, ahead) + kTol) << "person " << person;
+  const double off = std::abs(perception::WrapAngle(me.yaw - AngleTo(me, ahead)));
+  EXPECT_LE(off, o.facing_jitter_deg * M_PI / 180.0 + 1e-6) << "person " << person;
+  EXPECT_NEAR(off, std::abs(crowd.FacingJitter(person)), 1e-3) << "person " << person;
+}
+
+TEST(CrowdTest, LineOfFourSettlesWithinPersonalSpaceFacingAhead) {
+  const CrowdOptions o = LongService();
+  Crowd crowd(o, social::PersonalSpace::Default(), Line(), 7);
+  for (int i = 0; i < 4; ++i) crowd.AddToLine(At(0.0, 1.0 + i));
+  double t = 0;
+  Advance(&crowd, &t, 20.0);
+  const std::vector<int> order = crowd.LineOrder();
+  ASSERT_EQ(order.size(), 4u);
+  const social::Pose2 head = crowd.Pose(order[0]);
+  EXPECT_NEAR(head.x, 5.0, 1e-6);
+  EXPECT_NEAR(head.y, 0.0, 1e-6);
+  EXPECT_NEAR(head.yaw, 0.0, 1e-9);
+  EXPECT_TRUE(crowd.IsBeingServed(order[0]));
+  for (size_t k = 1; k < order.size(); ++k) {
+    const social::Pose2 me = crowd.Pose(order[k]);
+    EXPECT_LT(me.x, crowd.Pose(order[k - 1]).x);  // behind, along -x
+    EXPECT_NEAR(me.y, 0.0, 1e-6);                 // on the straight line
+    ExpectSettledBehind(crowd, crowd.Pose(order[k - 1]), order[k], o);
+  }
+
+  // The world follows the crowd.
+  World world;
+  crowd.AddTo(&world);
+  Advance(&crowd, &t, 1.0);
+  crowd.ApplyTo(&world);
+  for (int i = 0; i < crowd.NumPeople(); ++i) {
+    EXPECT_DOUBLE_EQ(world.Person(i).x, crowd.Pose(i).x);
+    EXPECT_DOUBLE_EQ(world.Person(i).y, crowd.Pose(i).y);
+  }
+}
+
+TEST(CrowdTest, SpacingVariesFromPersonToPerson) {
+  CrowdOptions o = LongService();
+  Crowd crowd(o, social::PersonalSpace::Default(), Line(), 3);
+  for (int i = 0; i < 6; ++i) crowd.AddToLine(At(0.0, 1.0 + i));
+  double lo = 1, hi = 0;
+  for (int i = 0; i < 6; ++i) {
+    const double f = crowd.SpacingFraction(i);
+    EXPECT_GE(f, 0.0);
+    EXPECT_LE(f, 1.0);
+    lo = std::min(lo, f);
+    hi = std::max(hi, f);
+  }
+  EXPECT_GT(hi - lo, 0.1);
+  // A fixed fraction of 1 puts everyone at the farthest distance.
+  o.spacing_fraction_min = o.spacing_fraction_max = 1.0;
+  o.facing_jitter_deg = 0.0;
+  Crowd far(o, social::PersonalSpace::Default(), Line(), 3);
+  far.AddToLine(At(5.0, 0.0));
+  far.AddToLine(At(2.0, 0.0));
+  double t = 0;
+  Advance(&far, &t, 10.0);
+  const social::Pose2 a = far.Pose(0), b = far.Pose(1);
+  EXPECT_NEAR(std::hypot(a.x - b.x, a.y - b.y),
+              social::FarthestDistance(social::PersonalSpace::Default(), b, a), kTol);
+}
+
+TEST(CrowdTest, ServedHeadLeavesAndOthersWalkUp) {
+  CrowdOptions o;
+  o.service_time_min_s = 2.0;
+  o.service_time_max_s = 3.0;
+  Crowd crowd(o, social::PersonalSpace::Default(), Line(), 11);
+  // Start them already near their places so the head is served quickly.
+  for (int i = 0; i < 4; ++i) crowd.AddToLine(At(5.0 - 0.8 * i, 0.0));
+  const int first = crowd.LineOrder()[0];
+  double t = 0;
+  std::vector<social::Pose2> before(crowd.NumPeople());
+  double max_jump = 0;
+  bool left = false;
+  for (int step = 0; step < static_cast<int>(30.0 / kDt); ++step) {
+    for (int i = 0; i < crowd.NumPeople(); ++i) before[i] = crowd.Pose(i);
+    crowd.Step(t, kDt);
+    t += kDt;
+    for (int i = 0; i < crowd.NumPeople(); ++i) {
+      if (crowd.IsGone(i)) continue;
+      const social::Pose2 now = crowd.Pose(i);
+      max_jump = std::max(max_jump, std::hypot(now.x - before[i].x, now.y - before[i].y));
+    }
+    if (!left && crowd.LineOrder().size() == 3u) {
+      left = true;
+      EXPECT_GE(t, 2.0);
+      EXPECT_LE(t, 3.0 + 2.0);  // walking up to the counter takes a little
+    }
+  }
+  EXPECT_TRUE(left);
+  EXPECT_LE(max_jump, o.walking_speed_mps * kDt + 1e-9);
+  EXPECT_GT(max_jump, 0.5 * o.walking_speed_mps * kDt);  // they did walk
+  // Within 30 s every one of the four was served, the first one is gone from the scene.
+  EXPECT_TRUE(crowd.IsGone(first));
+  EXPECT_GT(std::hypot(crowd.Pose(first).x, crowd.Pose(first).y), 100.0);
+  EXPECT_LT(crowd.LineOrder().size(), 3u);
+}
+
+TEST(CrowdTest, LineMovesUpAfterHeadLeaves) {
+  CrowdOptions o;
+  o.service_time_min_s = 1.0;
+  o.service_time_max_s = 1.0;
+  Crowd crowd(o, social::PersonalSpace::Default(), Line(), 5);
+  crowd.AddToLine(At(5.0, 0.0));
+  for (int i = 1; i < 3; ++i) crowd.AddToLine(At(5.0 - 0.9 * i, 0.0));
+  double t = 0;
+  // Just after the first departure the second one walks up to the counter.
+  while (crowd.LineOrder().size() == 3u && t < 10.0) Advance(&crowd, &t, kDt);
+  ASSERT_EQ(crowd.LineOrder().size(), 2u);
+  const int second = crowd.LineOrder()[0];
+  const double x0 = crowd.Pose(second).x;
+  Advance(&crowd, &t, 0.5);
+  EXPECT_GT(crowd.Pose(second).x, x0 + 0.3);  // walking up, ~1 m/s
+  EXPECT_LT(crowd.Pose(second).x, x0 + 0.5 + 1e-6);
+}
+
+TEST(CrowdTest, PersonBehindRobotKeepsTheirDistanceFromIt) {
+  const CrowdOptions o = LongService();
+  Crowd crowd(o, social::PersonalSpace::Default(), Line(), 9);
+  crowd.AddToLine(At(5.0, 0.0));
+  const int behind = crowd.AddToLine(At(0.0, 2.0));
+  const social::Pose2 robot{3.6, 0.2, 0.1};
+  crowd.SetRobot(robot, true, 1);
+  double t = 0;
+  Advance(&crowd, &t, 15.0);
+  EXPECT_EQ(crowd.RobotPlace(), 1);
+  ExpectSettledBehind(crowd, robot, behind, o);
+  // Not behind the head directly: the robot is in between.
+  EXPECT_LT(crowd.Pose(behind).x, robot.x);
+
+  // The robot leaves the line: the person walks up to the head.
+  crowd.SetRobot(robot, false, 0);
+  Advance(&crowd, &t, 10.0);
+  ExpectSettledBehind(crowd, crowd.Pose(0), behind, o);
+}
+
+TEST(CrowdTest, BentPathIsFollowed) {
+  CrowdOptions o = LongService();
+  ServiceLine line = Line();
+  line.path = {Eigen::Vector2d(4.0, 0.0), Eigen::Vector2d(4.0, -5.0)};  // turns towards -y
+  Crowd crowd(o, social::PersonalSpace::Default(), line, 2);
+  for (int i = 0; i < 5; ++i) crowd.AddToLine(At(0.0, -1.0 - i));
+  double t = 0;
+  Advance(&crowd, &t, 30.0);
+  const std::vector<int> order = crowd.LineOrder();
+  const social::Pose2 last = crowd.Pose(order.back());
+  EXPECT_NEAR(last.x, 4.0, 1e-6);
+  EXPECT_LT(last.y, -1.0);
+  for (size_t k = 1; k < order.size(); ++k) {
+    ExpectSettledBehind(crowd, crowd.Pose(order[k - 1]), order[k], o);
+  }
+}
+
+TEST(CrowdTest, BystandersStandAndSometimesTurn) {
+  CrowdOptions o;
+  o.bystander_turn_rate_hz = 1.0;
+  Crowd crowd(o, social::PersonalSpace::Default(), Line(), 4);
+  const int b = crowd.AddBystander(PersonSpec{}, {2.0, 3.0, 0.5});
+  EXPECT_TRUE(crowd.IsBystander(b));
+  double t = 0;
+  int turns = 0;
+  double yaw = crowd.Pose(b).yaw;
+  for (int i = 0; i < 200; ++i) {
+    Advance(&crowd, &t, kDt);
+    EXPECT_DOUBLE_EQ(crowd.Pose(b).x, 2.0);
+    EXPECT_DOUBLE_EQ(crowd.Pose(b).y, 3.0);
+    if (crowd.Pose(b).yaw != yaw) ++turns;
+    yaw = crowd.Pose(b).yaw;
+  }
+  EXPECT_GE(turns, 3);  // ~10 expected in 10 s
+  EXPECT_LE(turns, 30);
+  EXPECT_TRUE(crowd.LineOrder().empty());
+}
+
+TEST(CrowdTest, RepeatableWithSeed) {
+  const auto run = [](std::uint32_t seed) {
+    CrowdOptions o;
+    o.service_time_min_s = 1.0;
+    o.service_time_max_s = 4.0;
+    Crowd crowd(o, social::PersonalSpace::Default(), Line(), seed);
+    for (int i = 0; i < 4; ++i) crowd.AddToLine(At(0.0, 1.0 + i));
+    crowd.AddBystander(PersonSpec{}, {1.0, -2.0, 0.0});
+    double t = 0;
+    Advance(&crowd, &t, 12.0);
+    std::vector<double> out;
+    for (int i = 0; i < crowd.NumPeople(); ++i) {
+      out.push_back(crowd.Pose(i).x);
+      out.push_back(crowd.Pose(i).y);
+      out.push_back(crowd.Pose(i).yaw);
+    }
+    out.push_back(static_cast<double>(crowd.LineOrder().size()));
+    return out;
+  };
+  EXPECT_EQ(run(42), run(42));
+  EXPECT_NE(run(42), run(43));
+}
+
+void ExpectOptionError(const std::string& yaml, const std::string& key) {
+  OptionReader reader = OptionReader::FromString(yaml, "crowd.yaml");
+  try {
+    CrowdOptions::Load(reader);
+    FAIL() << "no error for " << yaml;
+  } catch (const OptionError& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
+}
+
+TEST(CrowdTest, LoadsOptionsAndRejectsBadOnesNamingTheKey) {
+  OptionReader reader = OptionReader::FromString(
+      "walking_speed_mps: 1.2\nfacing_jitter_deg: 5\nservice_time_min_s: 3\n"
+      "service_time_max_s: 4\nspacing_fraction_min: 0.2\nspacing_fraction_max: 0.8\n",
+      "crowd.yaml");
+  const CrowdOptions o = CrowdOptions::Load(reader);
+  EXPECT_DOUBLE_EQ(o.walking_speed_mps, 1.2);
+  EXPECT_DOUBLE_EQ(o.facing_jitter_deg, 5.0);
+  EXPECT_DOUBLE_EQ(o.spacing_fraction_max, 0.8);
+
+  ExpectOptionError("walking_speed_mps: -1\n", "walking_speed_mps");
+  ExpectOptionError("walk_speed: 1\n", "walk_speed");
+  ExpectOptionError("spacing_fraction_max: 1.5\n", "spacing_fraction_max");
+  ExpectOptionError("spacing_fraction_min: 0.8\nspacing_fraction_max: 0.2\n",
+                    "spacing_fraction_max");
+  ExpectOptionError("facing_jitter_deg: 120\n", "facing_jitter_deg");
+  ExpectOptionError("service_time_min_s: 5\nservice_time_max_s: 2\n", "service_time_max_s");
+  ExpectOptionError("service_time_min_s: -1\n", "service_time_min_s");
+  ExpectOptionError("bystander_turn_rate_hz: -0.1\n", "bystander_turn_rate_hz");
+  ExpectOptionError("leave_distance_m: 0\n", "leave_distance_m");
+
+  CrowdOptions bad;
+  bad.walking_speed_mps = 0.0;
+  EXPECT_THROW(Crowd(bad, social::PersonalSpace::Default(), Line(), 1), OptionError);
+}
+
+}  // namespace
+}  // namespace stand_in_line::sim

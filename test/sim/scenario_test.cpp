@@ -1,0 +1,179 @@
+#include "stand_in_line/sim/scenario.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace stand_in_line::sim {
+namespace {
+
+const std::string kSource = SIL_SOURCE_DIR;
+
+// A complete scenario on the shipped foyer map (data/maps/README.md).
+std::string Full() {
+  return R"(map: data/maps/foyer.yaml
+service_points:
+  - name: kiosk
+    pose: [34.9, 4.5, 0.0]
+    line_direction: 3.14159
+    line_path: [[34.0, 4.5], [31.0, 4.5], [30.0, 3.0]]
+    people_in_line: 3
+    service_time_s: [8, 25]
+    feeds: [kiosk, kiosk2]
+  - name: kiosk2
+    pose: [34.9, 2.5, 0.0]
+arrivals: {rate_per_min: 1.0, start_s: 5}
+bystanders: [[32.0, 6.0, 1.57], [25.0, 2.0, 0.0]]
+people: {height_m: [1.55, 1.95], girth: [0.9, 1.15], backward_fraction: 0.1,
+         facing_jitter_deg: 15, heads: [plain, hat]}
+lighting: harsh
+robot: {start: [4.0, 16.5, -1.5708]}
+task: coffee
+time_limit_s: 900
+seed: 7
+)";
+}
+
+Scenario Parse(const std::string& text) { return Scenario::FromString(text, "s.yaml", kSource); }
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    Parse(text);
+  } catch (const OptionError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// `text` with the first occurrence of `from` replaced by `to`.
+std::string With(const std::string& from, const std::string& to, std::string text = Full()) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST(Scenario, ReadsEveryKey) {
+  const Scenario s = Parse(Full());
+  EXPECT_EQ(s.map_path, kSource + "/data/maps/foyer.yaml");
+  EXPECT_EQ(s.map.Width(), 800);
+  ASSERT_EQ(s.service_points.size(), 2u);
+  const ServicePointSpec& k = s.service_points[0];
+  EXPECT_EQ(k.name, "kiosk");
+  EXPECT_DOUBLE_EQ(k.pose.x, 34.9);
+  EXPECT_DOUBLE_EQ(k.line_direction, 3.14159);
+  ASSERT_EQ(k.line_path.size(), 3u);
+  EXPECT_TRUE(k.line_path[2].isApprox(Eigen::Vector2d(30.0, 3.0)));
+  EXPECT_EQ(k.people_in_line, 3);
+  EXPECT_DOUBLE_EQ(k.service_time_min_s, 8);
+  EXPECT_DOUBLE_EQ(k.service_time_max_s, 25);
+  EXPECT_EQ(k.feeds, (std::vector<std::string>{"kiosk", "kiosk2"}));
+  const ServicePointSpec& k2 = s.service_points[1];
+  EXPECT_NEAR(k2.line_direction, M_PI, 1e-12);  // default: away from the counter
+  EXPECT_EQ(k2.people_in_line, 0);
+  EXPECT_EQ(s.FindServicePoint("kiosk2"), 1);
+  EXPECT_EQ(s.FindServicePoint("nope"), -1);
+  EXPECT_DOUBLE_EQ(s.arrivals.rate_per_min, 1.0);
+  EXPECT_DOUBLE_EQ(s.arrivals.start_s, 5.0);
+  ASSERT_EQ(s.bystanders.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.bystanders[0].yaw, 1.57);
+  EXPECT_EQ(s.people.heads, (std::vector<HeadType>{HeadType::kPlain, HeadType::kHat}));
+  EXPECT_EQ(s.lighting, Lighting::kHarsh);
+  EXPECT_DOUBLE_EQ(s.robot_start.x, 4.0);
+  EXPECT_EQ(s.task, Task::kCoffee);
+  EXPECT_DOUBLE_EQ(s.time_limit_s, 900);
+  EXPECT_EQ(s.seed, 7u);
+}
+
+TEST(Scenario, MinimalFileGetsDefaults) {
+  const Scenario s = Parse(
+      "map: data/maps/foyer.yaml\nservice_points: [{name: kiosk, pose: [34.9, 4.5, 0]}]\n"
+      "robot: {start: [30, 3, 0]}\n");
+  EXPECT_EQ(s.lighting, Lighting::kNormal);
+  EXPECT_EQ(s.task, Task::kLine);
+  EXPECT_DOUBLE_EQ(s.time_limit_s, 600);
+  EXPECT_EQ(s.seed, 1u);
+  EXPECT_DOUBLE_EQ(s.arrivals.rate_per_min, 0.0);
+  EXPECT_EQ(s.people.heads.size(), 4u);
+  EXPECT_TRUE(s.bystanders.empty());
+}
+
+TEST(Scenario, LoadResolvesTheMapFromTheFileOrThePackageRoot) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "sil_scenario_test";
+  fs::create_directories(dir);
+  // Absolute map path.
+  const std::string abs =
+      With("map: data/maps/foyer.yaml", "map: " + kSource + "/data/maps/foyer.yaml");
+  std::ofstream(dir / "abs.yaml") << abs;
+  EXPECT_EQ(Scenario::Load((dir / "abs.yaml").string()).map.Height(), 440);
+  // Relative to the package root from a folder inside the package.
+  const Scenario inside = Scenario::FromString(Full(), "s.yaml", kSource + "/data/maps");
+  EXPECT_EQ(inside.map_path, kSource + "/data/maps/foyer.yaml");
+  fs::remove_all(dir);
+}
+
+TEST(Scenario, BadValuesNameTheKey) {
+  auto expect = [](const std::string& text, const std::string& key, const std::string& what) {
+    const std::string msg = ErrorOf(text);
+    EXPECT_NE(msg.find("s.yaml: " + key), std::string::npos) << key << " -> " << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << key << " -> " << msg;
+  };
+  expect(With("map: data/maps/foyer.yaml\n", ""), "map", "required");
+  expect(With("data/maps/foyer.yaml", "data/maps/nope.yaml"), "map", "no such file");
+  expect(With("    people_in_line: 3", "    people_in_line: -1"),
+         "service_points[0].people_in_line", "[0, 20]");
+  expect(With("    people_in_line: 3", "    people_in_lin: 3"), "service_points[0].people_in_lin",
+         "unknown option key");
+  expect(With("service_time_s: [8, 25]", "service_time_s: [25, 8]"),
+         "service_points[0].service_time_s", "0 < min <= max");
+  expect(With("feeds: [kiosk, kiosk2]", "feeds: [kiosk, kiosk3]"), "service_points[0].feeds",
+         "kiosk3");
+  expect(With("  - name: kiosk2", "  - name: kiosk"), "service_points[1].name", "duplicate");
+  expect(With("pose: [34.9, 4.5, 0.0]", "pose: [35.9, 4.5, 0.0]"), "service_points[0].pose",
+         "not on free floor");
+  expect(With("pose: [34.9, 4.5, 0.0]", "pose: [34.9, 4.5]"), "service_points[0].pose",
+         "[x, y, yaw]");
+  expect(With("[[34.0, 4.5], [31.0, 4.5], [30.0, 3.0]]", "[[34.0, 4.5]]"),
+         "service_points[0].line_path", "at least 2");
+  expect(With("[30.0, 3.0]]", "[30.0]]"), "service_points[0].line_path[2]", "[x, y]");
+  expect(With("rate_per_min: 1.0", "rate_per_min: -1"), "arrivals.rate_per_min", "[0, 60]");
+  expect(With("start_s: 5", "stat_s: 5"), "arrivals.stat_s", "unknown option key");
+  expect(With("[25.0, 2.0, 0.0]", "[10.0, 2.0, 0.0]"), "bystanders[1]", "not on free floor");
+  expect(With("height_m: [1.55, 1.95]", "height_m: [1.55, 2.95]"), "people.height_m",
+         "within [1, 2.3]");
+  expect(With("girth: [0.9, 1.15]", "girth: [1.15, 0.9]"), "people.girth", "min must be <= max");
+  expect(With("backward_fraction: 0.1", "backward_fraction: 1.1"), "people.backward_fraction",
+         "[0, 1]");
+  expect(With("heads: [plain, hat]", "heads: [plain, wig]"), "people.heads", "wig");
+  expect(With("lighting: harsh", "lighting: dim"), "lighting", "normal or harsh");
+  expect(With("robot: {start: [4.0, 16.5, -1.5708]}", "robot: {}"), "robot.start", "required");
+  expect(With("robot: {start: [4.0, 16.5, -1.5708]}", "robot: {start: [1.5, 13.9, 0]}"),
+         "robot.start", "not on free floor");
+  expect(With("task: coffee", "task: tea"), "task", "line or coffee");
+  expect(With("time_limit_s: 900", "time_limit_s: 0"), "time_limit_s", "must be > 0");
+  expect(With("seed: 7", "seed: -3"), "seed", "must be >= 0");
+  expect(With("seed: 7", "seed: seven"), "seed", "wrong type");
+  expect(With("seed: 7", "sead: 7"), "sead", "unknown option key");
+  expect("map: data/maps/foyer.yaml\nservice_points: []\nrobot: {start: [4, 16.5, 0]}\n",
+         "service_points", "at least one");
+}
+
+TEST(Scenario, MissingMapImageIsOneClearLine) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "sil_scenario_badmap";
+  fs::create_directories(dir);
+  std::ofstream(dir / "m.yaml") << "image: gone.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n"
+                                   "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const std::string msg = ErrorOf(With("data/maps/foyer.yaml", (dir / "m.yaml").string()));
+  EXPECT_NE(msg.find("s.yaml: map: "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("image: no such file"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace stand_in_line::sim
