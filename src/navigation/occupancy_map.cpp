@@ -124,7 +124,7 @@ OccupancyMap OccupancyMap::FromImage(const cv::Mat& gray, const MapMetadata& met
   map.metadata_ = metadata;
   for (int r = 0; r < gray.rows; ++r) {
     const int j = map.height_ - 1 - r;
-    const std::uint8_t* row = gray.ptr<std::uint8_t>(r);
+    const auto* row = gray.ptr<std::uint8_t>(r);
     for (int i = 0; i < gray.cols; ++i) {
       const double v = row[i];
       const double p = metadata.negate ? v / 255.0 : (255.0 - v) / 255.0;

@@ -67,7 +67,7 @@ Crowd::Crowd(CrowdOptions options, social::PersonalSpace space, ServiceLine line
   }
   Eigen::Vector2d tail(std::cos(line_geometry_.direction), std::sin(line_geometry_.direction));
   if (path_.size() >= 2) tail = (path_.back() - path_[path_.size() - 2]).normalized();
-  path_.push_back(path_.back() + kTail * tail);
+  path_.emplace_back(path_.back() + kTail * tail);
 }
 
 double Crowd::Uniform(double lo, double hi) {
