@@ -234,7 +234,7 @@ TEST(FoyerMap, OfficeReachesTheKioskThroughTheDoorways) {
   }
   cv::Mat dist;
   cv::distanceTransform(free, dist, cv::DIST_L2, 5);
-  const float clear = static_cast<float>(0.4 / map.Resolution());
+  const auto clear = static_cast<float>(0.4 / map.Resolution());
   // Breadth-first search over 4-connected clear cells; count the path length.
   const Eigen::Vector2i start = map.WorldToCell(office);
   std::vector<int> steps(static_cast<size_t>(map.Width()) * map.Height(), -1);

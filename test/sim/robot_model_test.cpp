@@ -41,8 +41,8 @@ std::string EditedUrdf(const std::string& name, const std::string& from, const s
 
 // The shipped URDF without link `name` and the joint that attaches it.
 std::string WithoutLink(const std::string& file, const std::string& name) {
-  const std::regex link("<link name=\"" + name + "\"/>\\s*<joint name=\"" + name +
-                        "_joint\"[\\s\\S]*?</joint>");
+  const std::regex link(R"(<link name=")" + name + R"("/>\s*<joint name=")" + name +
+                        R"(_joint"[\s\S]*?</joint>)");
   const std::string text = ReadText(kUrdf);
   const std::string edited = std::regex_replace(text, link, "");
   EXPECT_NE(edited, text) << name;
