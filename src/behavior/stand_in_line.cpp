@@ -363,14 +363,7 @@ void StandInLine::MoveDownLine(const StandInLineInput& in, StandInLineOutput* ou
 void StandInLine::TakeHead(const StandInLineInput& in, StandInLineOutput* out) {
   GoTo(goal_, in, out);
   LookAt(look_at_, in.robot, out);
-  if (in.fresh_detection && in.detection_time >= entered_ && Reobserve(in)) {
-    goal_ = last_.join;
-    look_at_ = Xy(last_.join);
-    Enter(LineState::kEnterLine, in.time,
-          "someone took the head first (at " + At(Xy(line_.back())) +
-              "): re-planned behind them at " + At(Xy(goal_)));
-    return;
-  }
+  if (ReplanBehindNewEnd(in, "someone took the head first (at ")) return;
   if (Reached(goal_, in.robot)) AtHead(in.time, "nobody was at the point of service");
 }
 
@@ -378,14 +371,7 @@ void StandInLine::EnterLine(const StandInLineInput& in, StandInLineOutput* out) 
   GoTo(goal_, in, out);
   LookAt(look_at_, in.robot, out);
   // Keep watching while moving into place (§5): whoever joins first is the new end.
-  if (in.fresh_detection && in.detection_time >= entered_ && Reobserve(in)) {
-    goal_ = last_.join;
-    look_at_ = Xy(last_.join);
-    Enter(LineState::kEnterLine, in.time,
-          "someone joined first (new end at " + At(Xy(line_.back())) +
-              "): re-planned behind them at " + At(Xy(goal_)));
-    return;
-  }
+  if (ReplanBehindNewEnd(in, "someone joined first (new end at ")) return;
   if (Reached(goal_, in.robot)) {
     StartInLine(in.time,
                 line_.empty() ? std::string("in line") : "in line behind " + At(Xy(line_.back())));
@@ -643,6 +629,15 @@ std::vector<perception::DetectedPerson> StandInLine::Merge(
     }
   }
   return merged;
+}
+
+bool StandInLine::ReplanBehindNewEnd(const StandInLineInput& in, const std::string& why) {
+  if (!in.fresh_detection || in.detection_time < entered_ || !Reobserve(in)) return false;
+  goal_ = last_.join;
+  look_at_ = Xy(last_.join);
+  Enter(LineState::kEnterLine, in.time,
+        why + At(Xy(line_.back())) + "): re-planned behind them at " + At(Xy(goal_)));
+  return true;
 }
 
 bool StandInLine::Reobserve(const StandInLineInput& in) {

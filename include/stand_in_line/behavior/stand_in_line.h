@@ -222,6 +222,9 @@ class StandInLine {
       const std::vector<perception::DetectedPerson>& detected) const;
   // Re-finds the line from a fresh detection; true when it grew (someone new at its end).
   bool Reobserve(const StandInLineInput& in);
+  // While moving into place: a fresh detection that shows a new end of the line re-plans the
+  // goal behind it (state kEnterLine, reason `why` + where). True when it did.
+  bool ReplanBehindNewEnd(const StandInLineInput& in, const std::string& why);
   social::Pose2 ViewPoseAcross(const social::Pose2& join, double direction) const;
   void AtHead(double time, const std::string& why);
   void StartInLine(double time, const std::string& why);
