@@ -131,11 +131,6 @@ RunResult DriveCorridor(ParticleFilter* filter, const OccupancyMap& map,
     out.position_error.push_back(std::hypot(e.pose.x - truth.x, e.pose.y - truth.y));
     out.yaw_error.push_back(std::abs(Wrap(e.pose.yaw - truth.yaw)));
     out.sigma_xy.push_back(std::sqrt(e.covariance(0, 0) + e.covariance(1, 1)));
-    if (std::getenv("PF_DEBUG")) {
-      std::printf("%3zu truth %.2f %.2f %.2f est %.2f %.2f %.2f err %.3f yaw %.3f sig %.3f\n",
-                  out.position_error.size(), truth.x, truth.y, truth.yaw, e.pose.x, e.pose.y,
-                  e.pose.yaw, out.position_error.back(), out.yaw_error.back(), out.sigma_xy.back());
-    }
   }
   out.odometry_error = std::hypot(odom.x - truth.x, odom.y - truth.y);
   return out;
