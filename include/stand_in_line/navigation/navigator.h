@@ -1,0 +1,129 @@
+#pragma once
+
+// The navigation module's goal-to-velocity loop (paper §4; the move_base of this package, without
+// its inlined state machine): plan on the inflated grid, follow the path, and when the way is
+// blocked (base control stopped for an obstacle, or a return lies on the path ahead) wait a little
+// for a person to step aside, then re-plan around what the sensors see; fail when no path exists
+// for too long. Its velocity goes through BaseControl, like every command.
+//
+//   SetGoal ─► kFollowing ─┬─ reached ─────────────────────► kArrived
+//                          └─ blocked ─► kBlocked (wait blocked_wait_s)
+//                                ├─ the way cleared ─► kFollowing (same path)
+//                                ├─ re-plan around the seen obstacles ─► kFollowing
+//                                └─ no path for give_up_s ─► kFailed
+//
+// Frames: the goal and the pose in the map frame, readings in base_link. No clock: every Step
+// carries the time [s]. No ROS.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stand_in_line/behavior/range_sensing.h"
+#include "stand_in_line/common/options.h"
+#include "stand_in_line/navigation/base_control.h"
+#include "stand_in_line/navigation/grid_planner.h"
+#include "stand_in_line/navigation/occupancy_map.h"
+#include "stand_in_line/navigation/particle_filter.h"
+#include "stand_in_line/navigation/path_follower.h"
+
+namespace stand_in_line::navigation {
+
+struct NavigatorOptions {
+  // [s] blocked this long before re-planning (chosen: a walking person clears a 0.6 m wide path in
+  // well under 2 s at 1 m/s; a standing one does not).
+  double blocked_wait_s = 2.0;
+  // [s] re-plan attempts while no path exists are this far apart, and the goal fails after
+  // give_up_s of being blocked without a path (chosen: a minute of polite waiting).
+  double replan_interval_s = 2.0;
+  double give_up_s = 60.0;
+  // [m] returns within this of the base_link origin become temporary obstacles when re-planning
+  // (farther ones are stale by the time the robot gets there), forgotten after obstacle_memory_s.
+  double obstacle_range_m = 2.0;
+  double obstacle_memory_s = 15.0;
+  // [m] of path ahead of the robot checked for returns: a return within radius + clearance of it
+  // blocks the way (chosen: the base control's slow-down region plus the stopping distance).
+  double blocked_lookahead_m = 0.8;
+  double blocked_clearance_m = 0.05;
+  double sonar_max_range_m = 6.4;  // [m] sonar readings at or beyond are "no echo"
+
+  static NavigatorOptions Load(OptionReader& reader);
+  void Validate() const;
+};
+
+enum class NavState { kIdle, kFollowing, kBlocked, kArrived, kFailed };
+const char* ToString(NavState state);
+
+struct NavigatorInput {
+  double time = 0;                   // [s]
+  Pose2 pose;                        // map frame: the localization estimate
+  behavior::RangeReadings readings;  // base_link
+  // The previous cycle's base control said it stopped a translation for an obstacle.
+  bool base_blocked = false;
+};
+
+struct NavigatorOutput {
+  Velocity2 velocity;  // base_link, to be passed through BaseControl
+  NavState state = NavState::kIdle;
+  bool arrived = false;    // event: this step the goal was reached
+  bool failed = false;     // event: this step the goal was given up
+  bool replanned = false;  // this step made a new plan
+  std::string message;     // for the log: why it failed or re-planned
+};
+
+class Navigator {
+ public:
+  // Throws OptionError for invalid options.
+  Navigator(const OccupancyMap& map, GridPlannerOptions planner, PathFollowerOptions follower,
+            NavigatorOptions options);
+
+  // Plans from `pose` to `goal` (map frame) now; with `align`, the robot ends facing goal.yaw.
+  // Returns the plan; when it failed the navigator is kFailed and the plan's message says why.
+  const Plan& SetGoal(const Pose2& goal, bool align, const Pose2& pose, double time);
+  void Cancel();
+
+  NavigatorOutput Step(const NavigatorInput& input);
+
+  NavState State() const { return state_; }
+  const Plan& CurrentPlan() const { return plan_; }
+  int Replans() const { return replans_; }
+  GridPlanner& Planner() { return planner_; }
+
+ private:
+  std::vector<Eigen::Vector2d> ReadingsInMap(const NavigatorInput& input, double range) const;
+  bool WayBlocked(const NavigatorInput& input) const;
+  bool Replan(const NavigatorInput& input, NavigatorOutput* out);
+
+  NavigatorOptions options_;
+  GridPlanner planner_;
+  PathFollower follower_;
+  NavState state_ = NavState::kIdle;
+  Pose2 goal_;
+  bool align_ = false;
+  Plan plan_;
+  double blocked_since_ = 0;
+  double last_replan_ = -1e300;
+  int replans_ = 0;
+  struct Seen {
+    Eigen::Vector2d point;
+    double time;
+  };
+  std::vector<Seen> seen_;  // temporary obstacles (map frame) with the time they were seen
+};
+
+// Every navigation options section of config/navigation.yaml.
+struct NavigationOptions {
+  ParticleFilterOptions particle_filter;
+  GridPlannerOptions planner;
+  PathFollowerOptions follower;
+  BaseControlOptions base_control;
+  NavigatorOptions navigator;
+
+  // Sections as the member names, each optional (absent = defaults); unknown keys throw.
+  static NavigationOptions Load(OptionReader& reader);
+  static NavigationOptions LoadFile(const std::string& path);
+};
+
+}  // namespace stand_in_line::navigation
