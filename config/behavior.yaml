@@ -26,7 +26,7 @@ stand_in_line:
     max_range_m: 2.5
     cluster_gap_m: 0.05
     counter_max_residual_m: 0.01
-    counter_min_extent_m: 0.2
+    counter_min_extent_m: 0.12
   timeouts:                     # [s] per state
     choose_line_s: 10
     approach_s: 120
@@ -42,7 +42,7 @@ coffee_task:
   order_text: "Hello. One cup of coffee, please."
   thank_text: "Thank you. Please put it on my tab."
   announce_text: "I am back with your coffee."
-  cup_tilt_rad: -1.19
+  cup_tilt_rad: -0.82           # the URDF's tilt limit (47 deg down): the holder is in the lower half
   tilt_settle_s: 1.5
   cup_detector:                 # image change of the cup holder (§4)
     blur_kernel_px: 5
@@ -58,3 +58,9 @@ coffee_task:
     thank_s: 30
     navigate_back_s: 600
     announce_s: 30
+line_model:                     # the line of people as a chain of personal spaces (§2, §3.2)
+  head_tolerance_m: 1.5
+  distance_tolerance_m: 0.15
+  facing_tolerance_rad: 0.785398163397448
+  max_bend_rad: 1.0471975511965976
+  at_service_m: 0.05

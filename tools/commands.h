@@ -15,5 +15,6 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err);
 int RunRender(const Args& args, std::ostream& out, std::ostream& err);
 int RunPersonalSpace(const Args& args, std::ostream& out, std::ostream& err);
 int RunLine(const Args& args, std::ostream& out, std::ostream& err);
+int RunTrials(const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace stand_in_line::tools

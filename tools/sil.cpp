@@ -15,6 +15,7 @@ commands:
   render   render a stereo pair of a scene with the Bullet ray-cast renderer
   personal-space  show the personal-space table or fit it to trials (paper §2)
   line     find the line of people at a point of service and where to join it
+  trials   run headless simulated trials of a scenario and judge them
 
 Run 'sil <command> --help' for a command's options.
 )";
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
       return stand_in_line::tools::RunPersonalSpace(args, std::cout, std::cerr);
     }
     if (command == "line") return stand_in_line::tools::RunLine(args, std::cout, std::cerr);
+    if (command == "trials") return stand_in_line::tools::RunTrials(args, std::cout, std::cerr);
   } catch (const std::exception& e) {
     std::cerr << "sil " << command << ": " << e.what() << "\n";
     return 1;

@@ -35,6 +35,7 @@ CrowdOptions CrowdOptions::Load(OptionReader& reader) {
   reader.Get("bystander_turn_rate_hz", &o.bystander_turn_rate_hz);
   reader.Get("bystander_turn_max_deg", &o.bystander_turn_max_deg);
   reader.Get("leave_distance_m", &o.leave_distance_m);
+  reader.Get("robot_margin_m", &o.robot_margin_m);
   reader.Finish();
   o.Validate();
   return o;
@@ -46,7 +47,7 @@ void CrowdOptions::Validate() const {
   RequireInRange(spacing_fraction_max, 0.0, 1.0, kSection, "spacing_fraction_max");
   RequireOption(spacing_fraction_max >= spacing_fraction_min, kSection, "spacing_fraction_max",
                 "must be >= spacing_fraction_min", spacing_fraction_max);
-  RequireInRange(facing_jitter_deg, 0.0, 90.0, kSection, "facing_jitter_deg");
+  RequireInRange(facing_jitter_deg, 0.0, 180.0, kSection, "facing_jitter_deg");
   RequireNonNegative(service_time_min_s, kSection, "service_time_min_s");
   RequireOption(std::isfinite(service_time_max_s) && service_time_max_s >= service_time_min_s,
                 kSection, "service_time_max_s", "must be finite and >= service_time_min_s",
@@ -54,6 +55,7 @@ void CrowdOptions::Validate() const {
   RequireNonNegative(bystander_turn_rate_hz, kSection, "bystander_turn_rate_hz");
   RequireInRange(bystander_turn_max_deg, 0.0, 180.0, kSection, "bystander_turn_max_deg");
   RequirePositive(leave_distance_m, kSection, "leave_distance_m");
+  RequireNonNegative(robot_margin_m, kSection, "robot_margin_m");
 }
 
 Crowd::Crowd(CrowdOptions options, social::PersonalSpace space, ServiceLine line,
@@ -75,13 +77,13 @@ double Crowd::Uniform(double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng_);
 }
 
-int Crowd::AddToLine(const PersonSpec& spec) {
+int Crowd::AddToLine(const PersonSpec& spec, double facing_offset) {
   Member m;
   m.spec = spec;
   m.role = Role::kLine;
   m.fraction = Uniform(options_.spacing_fraction_min, options_.spacing_fraction_max);
   const double j = Deg(options_.facing_jitter_deg);
-  m.jitter = Uniform(-j, j);
+  m.jitter = perception::WrapAngle(Uniform(-j, j) + facing_offset);
   people_.push_back(m);
   const int index = NumPeople() - 1;
   line_.push_back(index);
@@ -99,8 +101,10 @@ int Crowd::AddBystander(const PersonSpec& spec, const social::Pose2& pose) {
   return NumPeople() - 1;
 }
 
-void Crowd::SetRobot(std::optional<social::Pose2> robot_pose, bool robot_in_line, int robot_place) {
+void Crowd::SetRobot(std::optional<social::Pose2> robot_pose, bool robot_in_line, int robot_place,
+                     double robot_radius) {
   robot_pose_ = robot_pose;
+  robot_radius_ = std::max(0.0, robot_radius);
   robot_in_line_ = robot_in_line && robot_pose.has_value();
   robot_place_ = std::clamp(robot_place, 0, static_cast<int>(line_.size()));
 }
@@ -182,10 +186,31 @@ void Crowd::WalkTowards(Member* m, const Eigen::Vector2d& target, double stand_y
   const double dist = delta.norm();
   const double step = std::min(dist, options_.walking_speed_mps * dt);
   if (dist > 1e-12) {
-    m->spec.x += delta.x() / dist * step;
-    m->spec.y += delta.y() / dist * step;
+    const Eigen::Vector2d p(m->spec.x, m->spec.y);
+    const Eigen::Vector2d s = AvoidRobot(p, delta / dist * step);
+    m->spec.x += s.x();
+    m->spec.y += s.y();
   }
   m->spec.facing = dist - step > kFaceWalking ? std::atan2(delta.y(), delta.x()) : stand_yaw;
+}
+
+Eigen::Vector2d Crowd::AvoidRobot(const Eigen::Vector2d& p, const Eigen::Vector2d& step) const {
+  if (!robot_pose_ || robot_radius_ <= 0.0 || step.norm() < 1e-12) return step;
+  constexpr double kBody = 0.25;  // [m] torso radius the margin is kept from
+  const Eigen::Vector2d c = Position(*robot_pose_);
+  const double keep = robot_radius_ + kBody + options_.robot_margin_m;
+  const auto ok = [&](const Eigen::Vector2d& s) {
+    const double after = (p + s - c).norm();
+    return after >= keep || after >= (p - c).norm();  // clear, or not getting closer
+  };
+  if (ok(step)) return step;
+  // Sideways, on the side of the robot the walker is already heading past.
+  const Eigen::Vector2d to = (c - p).normalized();
+  Eigen::Vector2d side(-to.y(), to.x());
+  if (side.dot(step) < 0) side = -side;
+  const Eigen::Vector2d around = side * step.norm();
+  if (ok(around)) return around;
+  return Eigen::Vector2d::Zero();
 }
 
 void Crowd::Step(double t, double dt) {
@@ -229,7 +254,8 @@ void Crowd::Step(double t, double dt) {
       head.role = Role::kLeaving;
       const double dir = line_geometry_.direction;
       head.exit = Position(line_geometry_.service) +
-                  options_.leave_distance_m * Eigen::Vector2d(-std::sin(dir), std::cos(dir));
+                  options_.leave_distance_m * (line_geometry_.leave_side >= 0 ? 1.0 : -1.0) *
+                      Eigen::Vector2d(-std::sin(dir), std::cos(dir));
       line_.erase(line_.begin());
       if (robot_in_line_ && robot_place_ > 0) --robot_place_;
     }
@@ -272,6 +298,24 @@ void Crowd::AddTo(World* world) const {
 }
 
 std::vector<int> Crowd::LineOrder() const { return line_; }
+
+social::Pose2 Crowd::Spot(int index) const {
+  std::vector<int> order = line_;
+  if (robot_in_line_) {
+    order.insert(order.begin() + std::min<size_t>(robot_place_, order.size()), -1);
+  }
+  std::optional<social::Pose2> ahead;
+  for (size_t k = 0; k < order.size(); ++k) {
+    if (order[k] < 0) {
+      ahead = *robot_pose_;
+      continue;
+    }
+    const Member& m = people_[order[k]];
+    if (order[k] == index) return k == 0 ? line_geometry_.service : StandBehind(m, *ahead);
+    ahead = social::Pose2{m.spec.x, m.spec.y, m.spec.facing};
+  }
+  throw std::out_of_range("Crowd::Spot: person " + std::to_string(index) + " is not in line");
+}
 
 const Crowd::Member& Crowd::At(int index) const {
   if (index < 0 || index >= NumPeople()) throw std::out_of_range("Crowd: no such person");

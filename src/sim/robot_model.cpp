@@ -166,6 +166,7 @@ RobotModel RobotModel::Load(const std::string& urdf_path, const std::string& sen
   m.tilt_limits_ = Limits(tilt);
   m.left_in_tilt_ = urdf.InFrameOf("camera_left", "tilt_link");
   m.right_in_tilt_ = urdf.InFrameOf("camera_right", "tilt_link");
+  m.cup_holder_ = urdf.InFrameOf("cup_holder", "base_link");
 
   m.sensor_options_ = LoadRangeSensorOptions(sensors_yaml_path);
   return m;

@@ -170,6 +170,12 @@ Scenario Read(OptionReader reader, const std::string& base_dir) {
       sp.service_time_max_s = t[1];
     }
     r.Get("feeds", &sp.feeds);
+    r.Get("backwards", &sp.backwards);
+    for (int b : sp.backwards) {
+      if (b < 0 || b >= sp.people_in_line) {
+        Fail(r, "backwards", "indices must be in [0, people_in_line)" + Got(b));
+      }
+    }
     r.Finish();
     sc.service_points.push_back(sp);
   });
@@ -191,6 +197,18 @@ Scenario Read(OptionReader reader, const std::string& base_dir) {
       Fail(a, "rate_per_min", "must be in [0, 60]" + Got(sc.arrivals.rate_per_min));
     }
     if (sc.arrivals.start_s < 0.0) Fail(a, "start_s", "must be >= 0" + Got(sc.arrivals.start_s));
+    a.Get("times_s", &sc.arrivals.times_s);
+    for (size_t i = 0; i < sc.arrivals.times_s.size(); ++i) {
+      const double t = sc.arrivals.times_s[i];
+      if (!std::isfinite(t) || t < 0.0 || (i > 0 && t < sc.arrivals.times_s[i - 1])) {
+        Fail(a, "times_s", "must be finite, >= 0 and ascending" + Got(t));
+      }
+    }
+    if (a.Has("from")) {
+      const std::vector<double> v = Numbers(&a, "from", 2, "[x, y]");
+      sc.arrivals.from = Eigen::Vector2d(v[0], v[1]);
+      RequireFree(sc.map, *sc.arrivals.from, a.KeyPath("from"));
+    }
     a.Finish();
   }
 
@@ -243,6 +261,11 @@ Scenario Read(OptionReader reader, const std::string& base_dir) {
     if (!r.Has("start")) Fail(r, "start", "required");
     sc.robot_start = ToPose(Numbers(&r, "start", 3, "[x, y, yaw]"));
     RequireFree(sc.map, {sc.robot_start.x, sc.robot_start.y}, r.KeyPath("start"));
+    sc.order_at = sc.robot_start;
+    if (r.Has("order_at")) {
+      sc.order_at = ToPose(Numbers(&r, "order_at", 3, "[x, y, yaw]"));
+      RequireFree(sc.map, {sc.order_at.x, sc.order_at.y}, r.KeyPath("order_at"));
+    }
     r.Finish();
   }
 

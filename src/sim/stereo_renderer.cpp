@@ -23,10 +23,10 @@ uint32_t Hash(uint32_t x) {
 }
 
 uint32_t Hash(int64_t ix, int64_t iy, int64_t iz, uint32_t seed) {
-  uint32_t h = Hash(seed ^ 0x9e3779b9U);
-  h = Hash(h ^ static_cast<uint32_t>(ix));
-  h = Hash(h ^ static_cast<uint32_t>(iy));
-  return Hash(h ^ static_cast<uint32_t>(iz));
+  // One avalanche over the coordinates folded by large odd multipliers (the renderer's hot
+  // loop: eight lattice values per octave per pixel; four chained hashes cost 3x more).
+  return Hash(seed * 0x9e3779b9U ^ static_cast<uint32_t>(ix) * 0x8da6b343U ^
+              static_cast<uint32_t>(iy) * 0xd8163841U ^ static_cast<uint32_t>(iz) * 0xcb1ab31fU);
 }
 
 // Lattice value in [-1, 1].
@@ -152,7 +152,13 @@ Eigen::Isometry3d StereoRenderer::EyePose(Eye eye) const {
   pose.linear() = r;
   pose.translation() = Eigen::Vector3d(0.0, 0.0, mount_.height_m);
   if (eye == Eye::kRight) pose.translation() += r.col(0) * calibration_.baseline;
-  return pose;
+  return world_from_scene_ * pose;
+}
+
+void StereoRenderer::SetPose(const Eigen::Isometry3d& world_from_scene,
+                             const perception::CameraMount& mount) {
+  world_from_scene_ = world_from_scene;
+  mount_ = mount;
 }
 
 Eigen::Vector3d StereoRenderer::Project(const Eigen::Vector3d& p, Eye eye) const {
@@ -164,7 +170,11 @@ Eigen::Vector3d StereoRenderer::Project(const Eigen::Vector3d& p, Eye eye) const
 
 double StereoRenderer::Shade(const World& world, const Eigen::Vector3d& origin,
                              const Eigen::Vector3d& direction) const {
-  const auto hit = world.RayCast(origin, origin + direction * options_.max_range_m);
+  // Rays end where they meet the floor (z = 0): a ray that is short in the broadphase's tree
+  // visits far fewer boxes (measured: ~30% of the render time with the foyer's walls).
+  double length = options_.max_range_m;
+  if (direction.z() < -1e-9) length = std::min(length, -origin.z() / direction.z() + 1e-3);
+  const auto hit = world.RayCast(origin, origin + direction * length);
   if (!hit) return kBackground;
   const Light light = MakeLight(options_.lighting);
   const double lambert = std::max(0.0, hit->normal.dot(light.direction));
@@ -173,7 +183,9 @@ double StereoRenderer::Shade(const World& world, const Eigen::Vector3d& origin,
   double darken = 1.0;
   if (lambert > 0.0 || hit->material == Material::kSkin) {
     const Eigen::Vector3d start = hit->point + hit->normal * 1e-3;
-    const auto blocker = world.RayCast(start, start + light.direction * 20.0);
+    // Shadows are cast by what stands within a few metres (people, walls up to 2.5 m high).
+    constexpr double kShadowReach = 4.0;  // [m]
+    const auto blocker = world.RayCast(start, start + light.direction * kShadowReach);
     if (blocker) {
       visibility = light.shadow_visibility;
       // A hat brim over the face: dark and flat (paper Sec. 5).

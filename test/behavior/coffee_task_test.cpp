@@ -227,7 +227,10 @@ TEST(CoffeeTaskOptions, LoadsTheShippedConfig) {
   auto coffee = r.Child("coffee_task");
   const auto so = StandInLineOptions::Load(sil);
   const auto co = CoffeeTaskOptions::Load(coffee);
+  auto model = r.Child("line_model");
+  const auto mo = social::LineOptions::Load(model);
   r.Finish();
+  EXPECT_DOUBLE_EQ(mo.max_bend_rad, social::LineOptions{}.max_bend_rad);
   // The shipped file states the defaults.
   EXPECT_DOUBLE_EQ(so.look_distance_m, StandInLineOptions{}.look_distance_m);
   EXPECT_DOUBLE_EQ(so.max_speed_mps, 0.2);

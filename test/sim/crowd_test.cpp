@@ -281,7 +281,7 @@ TEST(CrowdTest, LoadsOptionsAndRejectsBadOnesNamingTheKey) {
   ExpectOptionError("spacing_fraction_max: 1.5\n", "spacing_fraction_max");
   ExpectOptionError("spacing_fraction_min: 0.8\nspacing_fraction_max: 0.2\n",
                     "spacing_fraction_max");
-  ExpectOptionError("facing_jitter_deg: 120\n", "facing_jitter_deg");
+  ExpectOptionError("facing_jitter_deg: 200\n", "facing_jitter_deg");
   ExpectOptionError("service_time_min_s: 5\nservice_time_max_s: 2\n", "service_time_max_s");
   ExpectOptionError("service_time_min_s: -1\n", "service_time_min_s");
   ExpectOptionError("bystander_turn_rate_hz: -0.1\n", "bystander_turn_rate_hz");

@@ -40,9 +40,10 @@ struct CoffeeTaskOptions {
   std::string order_text = "Hello. One cup of coffee, please.";
   std::string thank_text = "Thank you. Please put it on my tab.";  // §4: "on its tab"
   std::string announce_text = "I am back with your coffee.";
-  // [rad] camera tilt that views the cup holder on the robot's front (chosen for a head about
-  // 1 m above a holder 0.4 m ahead: atan(1.0 / 0.4) ~ 68 deg down).
-  double cup_tilt_rad = -1.19;
+  // [rad] camera tilt that views the cup holder on the robot's front. The holder of
+  // urdf/xavier.urdf lies ~63 deg below the cameras, beyond the pan-tilt unit's 47 deg (0.82 rad)
+  // limit; at that limit the holder sits in the lower part of the 62 deg vertical field of view.
+  double cup_tilt_rad = -0.82;
   // [s] wait after the tilt request before taking the reference image (a pan/tilt unit moves
   // ~1 rad/s; 1.5 s leaves it time to stop).
   double tilt_settle_s = 1.5;

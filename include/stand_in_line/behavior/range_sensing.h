@@ -41,9 +41,11 @@ struct FrontOptions {
   // rms residual ("smooth enough", §3.2): a counter front is flat to ~5 mm and the laser adds
   // ~5 mm of noise; a leg (a 6 cm radius arc) leaves 1 cm or more.
   double counter_max_residual_m = 0.01;
-  // [m] ... and its returns span at least this much: a leg is at most 15 cm wide, while the cone
-  // spans 29 cm of a counter even at the stop distance (0.55 m).
-  double counter_min_extent_m = 0.2;
+  // [m] ... and its returns span at least this much. The strip sits at the base's front rim, so
+  // at the stop distance (0.55 m from the centre) it is only ~0.25 m from the counter and its
+  // 30 deg cone spans ~13 cm of it (measured in the simulator: 19 cm at 0.66 m). A leg's arc
+  // can be as wide, but is told apart by its residual (a 6 cm arc leaves >= 1 cm).
+  double counter_min_extent_m = 0.12;
 
   static FrontOptions Load(OptionReader& reader);
   void Validate() const;

@@ -38,6 +38,10 @@ struct CrowdOptions {
   double bystander_turn_rate_hz = 0.1;   // [1/s] mean rate of a bystander's turns (Poisson)
   double bystander_turn_max_deg = 90.0;  // [deg] a turn is uniform in +- this
   double leave_distance_m = 3.0;  // [m] a served person walks this far sideways, then is gone
+  // [m] walking people keep this much free space between their torso (taken as a 0.25 m radius)
+  // and the robot's base: they walk around the robot, or wait, rather than into it (chosen: a
+  // hand's breadth, people pass a slow machine closely but do not brush it).
+  double robot_margin_m = 0.15;
 
   // Keys as the member names; unknown keys and bad values throw OptionError naming the key.
   static CrowdOptions Load(OptionReader& reader);
@@ -52,6 +56,9 @@ struct ServiceLine {
   // its implicit first point); the last segment is extended indefinitely. Empty = a straight
   // line along `direction`.
   std::vector<Eigen::Vector2d> path;
+  // The side a served person leaves to: +1 = counter-clockwise of `direction` (to the left when
+  // looking down the line from the counter), -1 = clockwise.
+  int leave_side = 1;
 };
 
 class Crowd {
@@ -61,7 +68,9 @@ class Crowd {
 
   // Adds a person at spec's pose who walks to the end of the line and joins it. Returns the
   // person's index (0, 1, ... in order of adding, bystanders included).
-  int AddToLine(const PersonSpec& spec);
+  // `facing_offset` [rad] is added to the person's facing in line (pi: they stand facing away
+  // from the one ahead, the paper's hard case of a person "facing backwards").
+  int AddToLine(const PersonSpec& spec, double facing_offset = 0.0);
   // Adds a bystander standing at `pose` (spec's pose is ignored). Returns the index.
   int AddBystander(const PersonSpec& spec, const social::Pose2& pose);
 
@@ -69,7 +78,9 @@ class Crowd {
   // `robot_place` = the number of people ahead of it (0 = the robot is at the head; clamped to
   // the line's length). The place decreases by one whenever a served person ahead leaves (see
   // RobotPlace()).
-  void SetRobot(std::optional<social::Pose2> robot_pose, bool robot_in_line, int robot_place);
+  // `robot_radius` [m] is the base's radius walkers keep clear of (0 = they ignore the robot).
+  void SetRobot(std::optional<social::Pose2> robot_pose, bool robot_in_line, int robot_place,
+                double robot_radius = 0.0);
 
   // Advances the crowd from time t to t + dt [s]. Throws std::invalid_argument for dt < 0.
   void Step(double t, double dt);
@@ -82,6 +93,11 @@ class Crowd {
 
   // Person indices in line, head first (the robot is not listed; leaving people are not).
   std::vector<int> LineOrder() const;
+  // Where person `index` would stand in line now (their target spot; the service pose for the
+  // head). Throws std::out_of_range for a person not in line.
+  social::Pose2 Spot(int index) const;
+  // [m] how far along the line (from the service position) the point nearest to `p` lies.
+  double ArcLength(const Eigen::Vector2d& p) const { return Project(p); }
   int RobotPlace() const { return robot_place_; }
 
   int NumPeople() const { return static_cast<int>(people_.size()); }
@@ -118,6 +134,9 @@ class Crowd {
   // The standing pose of `m` behind `ahead`.
   social::Pose2 StandBehind(const Member& m, const social::Pose2& ahead) const;
   void WalkTowards(Member* m, const Eigen::Vector2d& target, double stand_yaw, double dt) const;
+  // The step [m] a walker at `p` takes instead of `step` so as not to come closer than the
+  // margin to the robot: unchanged when clear, else sideways around it, else none.
+  Eigen::Vector2d AvoidRobot(const Eigen::Vector2d& p, const Eigen::Vector2d& step) const;
 
   CrowdOptions options_;
   social::PersonalSpace space_;
@@ -129,6 +148,7 @@ class Crowd {
   std::optional<social::Pose2> robot_pose_;
   bool robot_in_line_ = false;
   int robot_place_ = 0;
+  double robot_radius_ = 0.0;
 };
 
 }  // namespace stand_in_line::sim

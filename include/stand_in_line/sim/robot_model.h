@@ -73,6 +73,13 @@ class RobotModel {
   // REP-103). Angles outside the limits throw std::out_of_range.
   Eigen::Isometry3d CameraLeft(double pan = 0.0, double tilt = 0.0) const;
   Eigen::Isometry3d CameraRight(double pan = 0.0, double tilt = 0.0) const;
+  // [m] distance between the two camera frames: the stereo baseline.
+  double StereoBaseline() const {
+    return (right_in_tilt_.translation() - left_in_tilt_.translation()).norm();
+  }
+  // The cup holder link's frame in base_link (the top of the holder is at its z + half its
+  // height; the URDF draws it as a 0.10 m cylinder centred on the frame).
+  const Eigen::Isometry3d& CupHolder() const { return cup_holder_; }
 
  private:
   Eigen::Isometry3d Head(double pan, double tilt) const;  // tilt_link in base_link
@@ -87,6 +94,7 @@ class RobotModel {
   Eigen::Vector3d tilt_axis_ = Eigen::Vector3d::UnitY();
   Eigen::Isometry3d left_in_tilt_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d right_in_tilt_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d cup_holder_ = Eigen::Isometry3d::Identity();
   JointLimits pan_limits_;
   JointLimits tilt_limits_;
 };

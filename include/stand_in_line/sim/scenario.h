@@ -16,13 +16,22 @@
 //       service_time_s: [8, 25]    # optional uniform range, 0 < lo <= hi; default [8, 25]
 //       feeds: [kiosk, kiosk2]     # optional: the servers this line feeds (names of service
 //       points)
-//   arrivals: {rate_per_min: 1.0, start_s: 5}   # optional; rate >= 0 (0 = none), start >= 0
+//       backwards: [1]             # optional: which of the people_in_line (0 = the head) stand
+//                                  # facing away from the one ahead, in addition to those drawn
+//                                  # with people.backward_fraction
+//   arrivals: {rate_per_min: 1.0, start_s: 5,   # optional; rate >= 0 (0 = none), start >= 0:
+//              times_s: [12],                   #   Poisson arrivals from start_s, plus these
+//              from: [x, y]}                    #   fixed times [s]; `from`: where arrivals
+//                                               #   appear (free floor; default: 5 m beyond the
+//                                               #   line's end along it)
 //   bystanders: [[x, y, yaw], ...]              # optional
 //   people: {height_m: [1.55, 1.95], girth: [0.9, 1.15], backward_fraction: 0.1,
 //            facing_jitter_deg: 15, heads: [plain, bald, hat, upswept]}   # optional, these
 //            defaults
 //   lighting: normal               # normal | harsh
-//   robot: {start: [x, y, yaw]}    # required
+//   robot: {start: [x, y, yaw],    # required
+//           order_at: [x, y, yaw]} # optional (coffee): where the order is given and the cup
+//                                  # delivered; default start
 //   task: line                     # line | coffee
 //   time_limit_s: 600              # > 0
 //   seed: 1                        # integer >= 0
@@ -31,6 +40,7 @@
 // cell of the map. Angles are in radians, in the scene frame (REP-103).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +49,7 @@
 #include "stand_in_line/common/options.h"
 #include "stand_in_line/navigation/occupancy_map.h"
 #include "stand_in_line/sim/body.h"
+#include "stand_in_line/sim/scene.h"  // Lighting
 #include "stand_in_line/social/personal_space.h"
 
 namespace stand_in_line::sim {
@@ -52,11 +63,14 @@ struct ServicePointSpec {
   double service_time_min_s = 8.0;
   double service_time_max_s = 25.0;
   std::vector<std::string> feeds;  // empty = feeds only itself
+  std::vector<int> backwards;      // indices into the initial people (0 = head)
 };
 
 struct ArrivalSpec {
   double rate_per_min = 0.0;  // 0 = no arrivals
   double start_s = 0.0;
+  std::vector<double> times_s;          // fixed arrival times [s], ascending
+  std::optional<Eigen::Vector2d> from;  // where arrivals appear
 };
 
 struct PeopleVariation {
@@ -68,7 +82,6 @@ struct PeopleVariation {
                                  HeadType::kUpswept};
 };
 
-enum class Lighting { kNormal, kHarsh };
 enum class Task { kLine, kCoffee };
 
 struct Scenario {
@@ -80,6 +93,7 @@ struct Scenario {
   PeopleVariation people;
   Lighting lighting = Lighting::kNormal;
   social::Pose2 robot_start;
+  social::Pose2 order_at;  // = robot_start unless robot.order_at is given
   Task task = Task::kLine;
   double time_limit_s = 600.0;
   std::uint64_t seed = 1;

@@ -50,6 +50,12 @@ class StereoRenderer {
   // The scene's camera, lighting, seed and noise.
   explicit StereoRenderer(const Scene& scene);
 
+  // Moves the cameras: `world_from_scene` places the scene (robot) frame of the class comment in
+  // the world (a robot driving about: origin on the floor under its left camera, x its forward),
+  // `mount` sets height, pan and tilt in that frame. Default: identity and the constructor's mount.
+  void SetPose(const Eigen::Isometry3d& world_from_scene, const perception::CameraMount& mount);
+  const perception::CameraMount& Mount() const { return mount_; }
+
   StereoImages Render(const World& world) const;
   cv::Mat RenderEye(const World& world, Eye eye) const;
 
@@ -67,6 +73,7 @@ class StereoRenderer {
 
   perception::StereoCalibration calibration_;
   perception::CameraMount mount_;
+  Eigen::Isometry3d world_from_scene_ = Eigen::Isometry3d::Identity();
   RenderOptions options_;
 };
 

@@ -88,6 +88,17 @@ class World {
   std::vector<BodyModel> bodies_;
   std::vector<std::vector<Object*>> person_objects_;  // non-owning, into objects_
   std::vector<BoxSpec> boxes_;
+  struct Bounds {
+    double radius;  // [m] of a vertical cylinder about the person's origin holding the body
+    double top;     // [m]
+  };
+  std::vector<Bounds> bounds_;  // per person
+  struct BoxFrame {
+    Eigen::Vector3d center, half;
+    double c, s;             // cos and sin of the yaw
+    Eigen::Vector3d lo, hi;  // axis-aligned bounds in the scene frame
+  };
+  std::vector<BoxFrame> box_frames_;  // per box, for the exact ray test
 };
 
 }  // namespace stand_in_line::sim

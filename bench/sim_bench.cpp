@@ -1,0 +1,96 @@
+// Benchmarks of the simulator (issue 4 §4): one rendered 320x240 stereo pair, the detector on it,
+// one control step of the world (people, base, sonar, laser), the judge's clearance rays, and a
+// whole simulated second of the line experiment with sensing and perception in the loop.
+//
+// The scene is data/scenarios/straight_3.yaml: the robot 5 m from a line of three at the kiosk of
+// the foyer map, looking at it. OpenCV runs on one thread so figures are per core. Run e.g.
+//   taskset -c 1 sim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+#include <memory>
+#include <string>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
+
+#include "stand_in_line/sim/scenario.h"
+#include "stand_in_line/sim/simulation.h"
+#include "stand_in_line/sim/trial.h"
+
+namespace {
+
+using namespace stand_in_line;
+
+const sim::TrialConfig& Config() {
+  static const sim::TrialConfig config = sim::TrialConfig::Load(SIL_SOURCE_DIR);
+  return config;
+}
+
+const sim::Scenario& Scenario() {
+  static const sim::Scenario scenario =
+      sim::Scenario::Load(std::string(SIL_SOURCE_DIR) + "/data/scenarios/straight_3.yaml");
+  return scenario;
+}
+
+std::unique_ptr<sim::Simulation> MakeSimulation() {
+  const sim::TrialConfig& c = Config();
+  return std::make_unique<sim::Simulation>(Scenario(), *c.robot, c.simulation, c.crowd, c.base,
+                                           c.space, 1);
+}
+
+void BM_RenderStereo(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto sim = MakeSimulation();
+  for (auto _ : state) benchmark::DoNotOptimize(sim->RenderStereo());
+}
+
+void BM_DetectRendered(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto sim = MakeSimulation();
+  const auto frame = sim->RenderStereo();
+  const perception::PeopleDetector detector(Config().perception);
+  size_t people = 0;
+  for (auto _ : state) {
+    const auto r =
+        detector.Detect(frame.images.left, frame.images.right, frame.calibration, frame.mount);
+    people = r.people.size();
+  }
+  state.counters["people"] = static_cast<double>(people);
+}
+
+void BM_SimulationStep(benchmark::State& state) {
+  const auto sim = MakeSimulation();
+  for (auto _ : state) sim->Step();
+}
+
+void BM_PersonClearance(benchmark::State& state) {
+  const auto sim = MakeSimulation();
+  for (auto _ : state) benchmark::DoNotOptimize(sim->PersonClearance());
+}
+
+// One simulated second of a whole trial (10 control steps, a detection every 0.8 s), from the
+// start of the approach; a trial that ends is started again outside the timing.
+void BM_TrialSimulatedSecond(benchmark::State& state) {
+  cv::setNumThreads(1);
+  auto trial = std::make_unique<sim::Trial>(Scenario(), Config(), 1);
+  for (auto _ : state) {
+    for (int i = 0; i < 10; ++i) {
+      if (!trial->Step()) {
+        state.PauseTiming();
+        trial = std::make_unique<sim::Trial>(Scenario(), Config(), 1);
+        state.ResumeTiming();
+      }
+    }
+  }
+  state.counters["x_realtime"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+BENCHMARK(BM_RenderStereo)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetectRendered)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimulationStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PersonClearance)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TrialSimulatedSecond)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();

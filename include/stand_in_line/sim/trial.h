@@ -1,0 +1,179 @@
+#pragma once
+
+// Headless trials (issue 4 §3): the robot's software in the loop of a Simulation —
+// rendered stereo → the people detector (Table 1) → the stand-in-line behaviour (§3.2) or the
+// coffee errand (Table 2) → motion → the world — judged against the simulator's ground truth.
+//
+// The judge (success needs all of these):
+//   - the robot is served at the head: it stands at the point of service with nobody ahead when
+//     the behaviour reports done (line task) or the cup is delivered (coffee task);
+//   - served after exactly the people who were in line before it entered — a person who had
+//     joined (reached their place) and stands behind the robot when it enters is a line cut;
+//   - never touched a person (a contact is a collision);
+//   - within the scenario's time limit.
+// A wait behind a bystander that never moves ends in the behaviour's time-out or the time limit
+// and is reported as such.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "stand_in_line/behavior/coffee_task.h"
+#include "stand_in_line/behavior/stand_in_line.h"
+#include "stand_in_line/common/options.h"
+#include "stand_in_line/perception/people_detector.h"
+#include "stand_in_line/sim/simulation.h"
+
+namespace stand_in_line::sim {
+
+// config/sim.yaml: robot (the robot-side loop).
+struct RobotLoopOptions {
+  // [s] a detection every this long (paper §4: the stereo module processed a frame in 800 ms).
+  double perception_period_s = 0.8;
+  // [m] a detection farther than this from the camera is dropped (paper §5: ~4 m range).
+  double max_detection_range_m = 4.5;
+  // Go-to-goal driving until the navigation module (issue 5) takes over: turn in place when the
+  // heading error exceeds this [rad], else drive with a proportional turn.
+  double turn_in_place_rad = 0.35;
+  double heading_gain = 1.5;   // [1/s]
+  double distance_gain = 0.8;  // [1/s]
+  // [m] forward motion stops when sonar or laser sees something this close ahead of the rim.
+  double stop_distance_m = 0.12;
+  double stop_cone_rad = 0.6;  // [rad] half-angle of "ahead" for that stop
+
+  static RobotLoopOptions Load(OptionReader& reader);
+  void Validate() const;
+};
+
+// Everything a trial loads, from the package's config files:
+//   config/sim.yaml         simulation, crowd, base, robot (RobotLoopOptions)
+//   config/perception.yaml  the detector
+//   config/behavior.yaml    stand_in_line, coffee_task, line_model
+//   data/personal_space.yaml, urdf/xavier.urdf + urdf/xavier_sensors.yaml
+struct TrialConfig {
+  SimulationOptions simulation;
+  CrowdOptions crowd;
+  BaseMotionOptions base;
+  RobotLoopOptions robot_loop;
+  perception::PerceptionOptions perception;
+  behavior::StandInLineOptions line;
+  behavior::CoffeeTaskOptions coffee;
+  social::LineOptions line_model;
+  social::PersonalSpace space;
+  std::shared_ptr<const RobotModel> robot;
+
+  // Throws OptionError (or std::runtime_error for the URDF) naming the file and the key.
+  static TrialConfig Load(const std::string& package_root);
+};
+
+// The package root: the nearest folder at or above `start` holding package.xml (empty if none).
+std::string FindPackageRoot(const std::string& start);
+
+struct TrialResult {
+  std::uint64_t seed = 0;
+  bool success = false;
+  std::string reason;
+  double time_s = 0;             // sim time at the end
+  int collisions = 0;            // contacts with a person
+  int line_cuts = 0;             // people already in line the robot went ahead of
+  double min_clearance_m = 1.0;  // smallest gap between the base and a person
+  double spacing_error_m = 0;    // mean |gap to the one ahead - in-between distance|, in line
+  int place_at_entry = -1;       // people ahead when the robot entered (-1: never entered)
+  int served_before = 0;         // people served while the robot was in line
+  int arrivals = 0;
+  double distance_m = 0;        // travelled (true path)
+  double odometry_error_m = 0;  // at the end (the robot's own pose estimate is odometry)
+  bool delivered = false;       // coffee task: the cup came back to where it was ordered
+  std::string final_state;
+  std::vector<std::pair<std::string, double>> state_times;  // [s] per behaviour state
+
+  // What happened, in order: state changes with their reasons, entering the line, people
+  // served ahead, speech, the cup, the outcome. Each entry is (sim time [s], text).
+  std::vector<std::pair<double, std::string>> log;
+
+  nlohmann::ordered_json ToJson() const;
+};
+
+// One snapshot for drawing a trial (Figure 16).
+struct TraceFrame {
+  double time = 0;
+  RobotPose robot;
+  std::string state;
+  struct Person {
+    double x, y, facing;
+    bool in_line, bystander;
+  };
+  std::vector<Person> people;
+};
+
+class Trial {
+ public:
+  // The config must outlive the trial. Throws like Simulation.
+  Trial(const Scenario& scenario, const TrialConfig& config, std::uint64_t seed);
+  ~Trial();
+
+  // One control period; false once the trial has ended (Result() is then final).
+  bool Step();
+  TrialResult Run();  // steps until the end
+  const TrialResult& Result() const { return result_; }
+
+  const Simulation& simulation() const { return *sim_; }
+  const std::vector<TraceFrame>& Trace() const { return trace_; }
+  void RecordTrace(double every_s) { trace_every_ = every_s; }
+  // Called after every step (for the ROS node or tests to watch); may be empty.
+  std::function<void(const Trial&)> on_step;
+
+  // Where the judge stands.
+  bool Entered() const { return entered_; }
+  const std::string& BehaviourState() const { return state_; }
+
+ private:
+  void Perceive(behavior::StandInLineInput* in);
+  behavior::StandInLineInput Sense();
+  void Act(const std::optional<social::Pose2>& goal,
+           const std::optional<behavior::Velocity>& velocity,
+           const std::optional<behavior::PanTilt>& pan_tilt,
+           const std::optional<std::string>& speech, bool in_line_state);
+  bool DriveTo(const social::Pose2& goal, double* v, double* w) const;
+  void Guard(double* v) const;
+  void Judge(bool in_line_state);
+  void End(bool success, const std::string& reason);
+  void Record();
+  void Log(const std::string& text);
+
+  const TrialConfig* config_;
+  Scenario scenario_;
+  std::unique_ptr<Simulation> sim_;
+  perception::PeopleDetector detector_;
+  std::optional<behavior::StandInLine> line_;
+  std::optional<behavior::CoffeeTask> coffee_;
+  TrialResult result_;
+  bool ended_ = false;
+
+  double next_perception_ = 0;
+  std::optional<social::Pose2> goal_;
+  bool arrived_ = false;
+  bool entered_ = false;
+  int service_ = 0;  // the service point (line) the behaviour chose
+  std::string state_;
+  double state_since_ = 0;
+  double last_served_check_ = 0;
+  double spacing_sum_ = 0;
+  int spacing_samples_ = 0;
+  bool in_contact_ = false;
+  RobotPose last_pose_;
+  bool order_given_ = false;
+  cv::Mat holder_view_;
+
+  double trace_every_ = 0;
+  double next_trace_ = 0;
+  std::vector<TraceFrame> trace_;
+};
+
+}  // namespace stand_in_line::sim

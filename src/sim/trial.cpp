@@ -1,0 +1,486 @@
+#include "stand_in_line/sim/trial.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "stand_in_line/perception/person.h"
+
+namespace stand_in_line::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using behavior::LineState;
+using perception::WrapAngle;
+
+constexpr const char* kSection = "robot";
+// [m] a person counts as having joined the line once this close to their place in it.
+constexpr double kJoinedWithin = 0.3;
+// [m] the coffee is delivered when the robot is back this close to where it was ordered.
+constexpr double kDeliveredWithin = 1.0;
+// [m] a contact: the base's rim within Base::kContactMargin (+1 mm for ray round-off).
+constexpr double kContact = Base::kContactMargin + 1e-3;
+
+bool InLineState(LineState s) {
+  return s == LineState::kInLine || s == LineState::kAskInLine || s == LineState::kPass ||
+         s == LineState::kWaitForServer || s == LineState::kGoToServer || s == LineState::kDone;
+}
+
+std::string Fixed(double v, int digits = 1) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+RobotLoopOptions RobotLoopOptions::Load(OptionReader& reader) {
+  RobotLoopOptions o;
+  reader.Get("perception_period_s", &o.perception_period_s);
+  reader.Get("max_detection_range_m", &o.max_detection_range_m);
+  reader.Get("turn_in_place_rad", &o.turn_in_place_rad);
+  reader.Get("heading_gain", &o.heading_gain);
+  reader.Get("distance_gain", &o.distance_gain);
+  reader.Get("stop_distance_m", &o.stop_distance_m);
+  reader.Get("stop_cone_rad", &o.stop_cone_rad);
+  reader.Finish();
+  o.Validate();
+  return o;
+}
+
+void RobotLoopOptions::Validate() const {
+  RequireInRange(perception_period_s, 0.05, 10.0, kSection, "perception_period_s");
+  RequirePositive(max_detection_range_m, kSection, "max_detection_range_m");
+  RequireInRange(turn_in_place_rad, 0.0, M_PI, kSection, "turn_in_place_rad");
+  RequirePositive(heading_gain, kSection, "heading_gain");
+  RequirePositive(distance_gain, kSection, "distance_gain");
+  RequireNonNegative(stop_distance_m, kSection, "stop_distance_m");
+  RequireInRange(stop_cone_rad, 0.0, M_PI, kSection, "stop_cone_rad");
+}
+
+std::string FindPackageRoot(const std::string& start) {
+  std::error_code ec;
+  for (fs::path dir = fs::absolute(start.empty() ? "." : start, ec); !dir.empty();
+       dir = dir.parent_path()) {
+    if (fs::exists(dir / "package.xml", ec)) return dir.string();
+    if (dir == dir.parent_path()) break;
+  }
+  return "";
+}
+
+TrialConfig TrialConfig::Load(const std::string& root) {
+  const fs::path r(root);
+  TrialConfig c;
+  {
+    OptionReader sim = OptionReader::FromFile((r / "config/sim.yaml").string());
+    OptionReader s = sim.Child("simulation");
+    c.simulation = SimulationOptions::Load(s);
+    OptionReader crowd = sim.Child("crowd");
+    c.crowd = CrowdOptions::Load(crowd);
+    OptionReader base = sim.Child("base");
+    c.base = BaseMotionOptions::Load(base);
+    OptionReader loop = sim.Child("robot");
+    c.robot_loop = RobotLoopOptions::Load(loop);
+    sim.Finish();
+  }
+  c.perception = perception::PerceptionOptions::LoadFile((r / "config/perception.yaml").string());
+  {
+    OptionReader b = OptionReader::FromFile((r / "config/behavior.yaml").string());
+    OptionReader line = b.Child("stand_in_line");
+    c.line = behavior::StandInLineOptions::Load(line);
+    OptionReader coffee = b.Child("coffee_task");
+    c.coffee = behavior::CoffeeTaskOptions::Load(coffee);
+    OptionReader model = b.Child("line_model");
+    c.line_model = social::LineOptions::Load(model);
+    b.Finish();
+  }
+  c.space = social::PersonalSpace::Load((r / "data/personal_space.yaml").string());
+  c.robot = std::make_shared<const RobotModel>(RobotModel::Load(
+      (r / "urdf/xavier.urdf").string(), (r / "urdf/xavier_sensors.yaml").string()));
+  return c;
+}
+
+nlohmann::ordered_json TrialResult::ToJson() const {
+  nlohmann::ordered_json j;
+  j["seed"] = seed;
+  j["success"] = success;
+  j["reason"] = reason;
+  j["time_s"] = time_s;
+  j["collisions"] = collisions;
+  j["line_cuts"] = line_cuts;
+  j["min_clearance_m"] = min_clearance_m;
+  j["spacing_error_m"] = spacing_error_m;
+  j["place_at_entry"] = place_at_entry;
+  j["served_before"] = served_before;
+  j["arrivals"] = arrivals;
+  j["distance_m"] = distance_m;
+  j["odometry_error_m"] = odometry_error_m;
+  j["delivered"] = delivered;
+  j["final_state"] = final_state;
+  nlohmann::ordered_json states = nlohmann::ordered_json::object();
+  for (const auto& [name, t] : state_times) states[name] = t;
+  j["state_times_s"] = states;
+  return j;
+}
+
+Trial::Trial(const Scenario& scenario, const TrialConfig& config, std::uint64_t seed)
+    : config_(&config), scenario_(scenario), detector_(config.perception) {
+  if (!config.robot) throw std::invalid_argument("Trial: the config has no robot model");
+  sim_ = std::make_unique<Simulation>(scenario_, *config.robot, config.simulation, config.crowd,
+                                      config.base, config.space, seed);
+  behavior::StandInLineTask task;
+  for (int i = 0; i < static_cast<int>(scenario_.service_points.size()); ++i) {
+    const ServicePointSpec& sp = scenario_.service_points[i];
+    behavior::ServicePoint p;
+    p.point = Eigen::Vector2d(sp.pose.x, sp.pose.y);
+    p.direction = sp.line_direction;
+    p.side = ApproachSide(scenario_, i);
+    p.mean_service_s = 0.5 * (sp.service_time_min_s + sp.service_time_max_s);
+    task.services.push_back(p);
+  }
+  behavior::StandInLine line(config.line, social::LineModel(config.space, config.line_model), task);
+  if (scenario_.task == Task::kCoffee) {
+    coffee_.emplace(config.coffee, std::move(line));
+  } else {
+    line_.emplace(std::move(line));
+  }
+  result_.seed = seed;
+  last_pose_ = sim_->TruePose();
+}
+
+Trial::~Trial() = default;
+
+void Trial::Perceive(behavior::StandInLineInput* in) {
+  if (sim_->Time() + 1e-9 < next_perception_) return;
+  next_perception_ += config_->robot_loop.perception_period_s;
+  const Simulation::StereoFrame frame = sim_->RenderStereo();
+  const perception::DetectionResult det =
+      detector_.Detect(frame.images.left, frame.images.right, frame.calibration, frame.mount);
+  const RobotPose pose = sim_->Odometry();  // the robot's own estimate of where it stands
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const auto to_map = [&](double x, double y) {
+    const double bx = x + frame.camera_offset.x(), by = y + frame.camera_offset.y();
+    return Eigen::Vector2d(pose.x + c * bx - s * by, pose.y + s * bx + c * by);
+  };
+  in->people.clear();
+  for (perception::DetectedPerson p : det.people) {
+    if (std::hypot(p.x, p.y) > config_->robot_loop.max_detection_range_m) continue;
+    const Eigen::Vector2d m = to_map(p.x, p.y);
+    const Eigen::Vector2d h = to_map(p.head_x, p.head_y);
+    p.x = m.x();
+    p.y = m.y();
+    p.head_x = h.x();
+    p.head_y = h.y();
+    p.facing = WrapAngle(p.facing + pose.yaw);
+    p.ellipse_theta = std::fmod(p.ellipse_theta + pose.yaw + 2 * M_PI, M_PI);
+    in->people.push_back(p);
+  }
+  in->fresh_detection = true;
+  in->detection_time = frame.time;
+}
+
+behavior::StandInLineInput Trial::Sense() {
+  behavior::StandInLineInput in;
+  in.time = sim_->Time();
+  const RobotPose odom = sim_->Odometry();
+  in.robot = {odom.x, odom.y, odom.yaw};
+  in.ranges = sim_->Ranges();
+  in.answer = sim_->TakeAnswer();
+  Perceive(&in);
+  return in;
+}
+
+bool Trial::DriveTo(const social::Pose2& goal, double* v, double* w) const {
+  const RobotLoopOptions& o = config_->robot_loop;
+  const RobotPose p = sim_->Odometry();
+  const double dx = goal.x - p.x, dy = goal.y - p.y;
+  const double d = std::hypot(dx, dy);
+  // Tighter than the behaviour's goal tolerances (10 cm, 0.2 rad), so that it sees arrival.
+  constexpr double kAt = 0.06, kAligned = 0.08;
+  *v = 0;
+  *w = 0;
+  if (d > kAt) {
+    const double e = WrapAngle(std::atan2(dy, dx) - p.yaw);
+    *w = o.heading_gain * e;
+    if (std::abs(e) <= o.turn_in_place_rad) *v = o.distance_gain * d;
+    return false;
+  }
+  const double e = WrapAngle(goal.yaw - p.yaw);
+  if (std::abs(e) > kAligned) {
+    *w = o.heading_gain * e;
+    return false;
+  }
+  return true;
+}
+
+void Trial::Guard(double* v) const {
+  if (*v <= 0) return;
+  const RobotLoopOptions& o = config_->robot_loop;
+  const double rim = config_->robot->BaseRadius() + o.stop_distance_m;
+  const behavior::RangeReadings& r = sim_->Ranges();
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& s : r.sonar) {
+    if (std::abs(WrapAngle(s.bearing)) <= o.stop_cone_rad) nearest = std::min(nearest, s.range);
+  }
+  for (const auto& q : r.laser) {
+    if (std::abs(std::atan2(q.y(), q.x())) <= o.stop_cone_rad)
+      nearest = std::min(nearest, q.norm());
+  }
+  if (nearest < rim) *v = 0;
+}
+
+void Trial::Act(const std::optional<social::Pose2>& goal,
+                const std::optional<behavior::Velocity>& velocity,
+                const std::optional<behavior::PanTilt>& pan_tilt,
+                const std::optional<std::string>& speech, bool /*in_line_state*/) {
+  if (speech) {
+    Log("says \"" + *speech + "\"");
+    sim_->Say(*speech);
+  }
+  if (pan_tilt) sim_->CommandPanTilt(pan_tilt->pan, -pan_tilt->tilt);  // URDF: + = down
+  double v = 0, w = 0;
+  arrived_ = false;
+  if (velocity) {
+    v = velocity->v;
+    w = velocity->w;
+  } else if (goal) {
+    arrived_ = DriveTo(*goal, &v, &w);
+  }
+  Guard(&v);
+  sim_->Command(v, w);
+}
+
+void Trial::Log(const std::string& text) { result_.log.emplace_back(sim_->Time(), text); }
+
+void Trial::End(bool success, const std::string& reason) {
+  if (ended_) return;
+  ended_ = true;
+  Log(std::string(success ? "success: " : "failure: ") + reason);
+  result_.success = success && result_.collisions == 0 && result_.line_cuts == 0;
+  result_.reason = reason;
+  result_.time_s = sim_->Time();
+  result_.arrivals = sim_->Arrivals();
+  result_.final_state = state_;
+  result_.spacing_error_m = spacing_samples_ > 0 ? spacing_sum_ / spacing_samples_ : 0.0;
+  const RobotPose t = sim_->TruePose(), o = sim_->Odometry();
+  result_.odometry_error_m = std::hypot(t.x - o.x, t.y - o.y);
+  if (!state_.empty()) {
+    bool found = false;
+    for (auto& [name, time] : result_.state_times) {
+      if (name == state_) {
+        time += sim_->Time() - state_since_;
+        found = true;
+      }
+    }
+    if (!found) result_.state_times.emplace_back(state_, sim_->Time() - state_since_);
+  }
+  Record();
+}
+
+void Trial::Judge(bool in_line_state) {
+  const Simulation& s = *sim_;
+  const RobotPose pose = s.TruePose();
+  result_.distance_m += std::hypot(pose.x - last_pose_.x, pose.y - last_pose_.y);
+  last_pose_ = pose;
+
+  const double clearance = s.PersonClearance();
+  result_.min_clearance_m = std::min(result_.min_clearance_m, clearance);
+  const bool contact = clearance < kContact || (s.Bumped() && clearance < 0.02);
+  if (contact && !in_contact_) {
+    ++result_.collisions;
+    End(false, "collision with a person at t = " + Fixed(s.Time()) + " s");
+    return;
+  }
+  in_contact_ = contact;
+
+  if (in_line_state && !entered_) {
+    entered_ = true;
+    const int c = std::clamp(service_, 0, s.NumLines() - 1);  // the line the behaviour chose
+    const Crowd& crowd = s.crowd(c);
+    const double robot_s = crowd.ArcLength({pose.x, pose.y});
+    int place = 0, cuts = 0;
+    for (int m : crowd.LineOrder()) {
+      const social::Pose2 p = crowd.Pose(m);
+      const social::Pose2 spot = crowd.Spot(m);
+      const bool joined =
+          crowd.IsBeingServed(m) || std::hypot(p.x - spot.x, p.y - spot.y) < kJoinedWithin;
+      if (!joined) continue;
+      if (crowd.ArcLength({p.x, p.y}) < robot_s) {
+        ++place;
+      } else {
+        ++cuts;
+      }
+    }
+    result_.place_at_entry = place;
+    result_.line_cuts = cuts;
+    Log("enters line " + scenario_.service_points[c].name + " with " + std::to_string(place) +
+        " people ahead");
+    sim_->SetRobotInLine(c, place);
+    if (cuts > 0) {
+      End(false, "line cut: entered ahead of " + std::to_string(cuts) + " people already in line");
+      return;
+    }
+  }
+  if (entered_ && s.RobotLine()) {
+    result_.served_before = result_.place_at_entry - s.RobotPlace();
+    // Spacing, sampled once a second while robot and the person ahead stand still.
+    if (s.Time() >= last_served_check_ + 1.0) {
+      last_served_check_ = s.Time();
+      const Crowd& crowd = s.crowd(*s.RobotLine());
+      const std::vector<int> order = crowd.LineOrder();
+      const int place = s.RobotPlace();
+      if (place > 0 && place <= static_cast<int>(order.size())) {
+        const int ahead = order[place - 1];
+        const social::Pose2 a = crowd.Pose(ahead);
+        const social::Pose2 spot = crowd.Spot(ahead);
+        const bool settled = std::hypot(a.x - spot.x, a.y - spot.y) < 0.05;
+        const social::Pose2 r{pose.x, pose.y, pose.yaw};
+        const Velocity v = s.BaseVelocity();
+        if (settled && std::abs(v.v) < 1e-3 && std::abs(v.w) < 1e-3) {
+          const double gap = std::hypot(a.x - r.x, a.y - r.y);
+          const double want = social::InBetweenDistance(config_->space, r, a);
+          spacing_sum_ += std::abs(gap - want);
+          ++spacing_samples_;
+        }
+      }
+    }
+  }
+}
+
+void Trial::Record() {
+  if (trace_every_ <= 0 || (sim_->Time() + 1e-9 < next_trace_ && !ended_)) return;
+  next_trace_ = sim_->Time() + trace_every_;
+  TraceFrame f;
+  f.time = sim_->Time();
+  f.robot = sim_->TruePose();
+  f.state = state_;
+  for (const SimPerson& p : sim_->People()) {
+    if (p.role == SimPerson::Role::kLeft) continue;
+    const std::vector<int> order = sim_->crowd(p.line).LineOrder();
+    const bool in_line = p.role == SimPerson::Role::kInLine &&
+                         std::find(order.begin(), order.end(), p.member) != order.end();
+    f.people.push_back(
+        {p.spec.x, p.spec.y, p.spec.facing, in_line, p.role == SimPerson::Role::kBystander});
+  }
+  trace_.push_back(std::move(f));
+}
+
+bool Trial::Step() {
+  if (ended_) return false;
+  if (sim_->Time() >= scenario_.time_limit_s) {
+    std::string why =
+        "time limit of " + Fixed(scenario_.time_limit_s, 0) + " s reached in " + state_;
+    End(false, why);
+    return false;
+  }
+  const behavior::StandInLineInput in = Sense();
+  std::string state;
+  bool in_line = false, done = false, failed = false;
+  std::string reason;
+  if (line_) {
+    const behavior::StandInLineOutput out = line_->Step(in);
+    Act(out.goal, out.velocity, out.pan_tilt, out.speech, false);
+    state = out.state_name;
+    service_ = out.service;
+    in_line = InLineState(out.state);
+    done = out.done;
+    failed = out.failed;
+    reason = out.reason;
+  } else {
+    behavior::CoffeeTaskInput cin;
+    cin.sensing = in;
+    if (!order_given_) {
+      cin.order = behavior::Order{scenario_.order_at, "coffee"};
+      order_given_ = true;
+    }
+    cin.navigation_arrived = arrived_;
+    cin.speech_done = !sim_->Speaking();
+    if (coffee_->state() == behavior::CoffeeState::kWaitForCup && in.fresh_detection) {
+      cin.camera = sim_->RenderHolderView();
+    }
+    const behavior::CoffeeTaskOutput out = coffee_->Step(cin);
+    Act(out.goal, out.velocity, out.pan_tilt, out.speech, false);
+    state = out.state_name;
+    const behavior::CoffeeState cs = out.state;
+    in_line =
+        (cs == behavior::CoffeeState::kStandInLine && out.line && InLineState(out.line->state)) ||
+        cs == behavior::CoffeeState::kPlaceOrder || cs == behavior::CoffeeState::kWaitForCup ||
+        cs == behavior::CoffeeState::kThank;
+    if (out.line) {
+      state += "/" + out.line->state_name;
+      service_ = out.line->service;
+    }
+    done = out.done;
+    failed = out.failed;
+    reason = out.reason;
+    if (entered_ && sim_->RobotLine() && cs == behavior::CoffeeState::kNavigateBack) {
+      sim_->SetRobotInLine(std::nullopt, 0);  // served: leaves the line, the next one moves up
+    }
+  }
+  if (state != state_) {
+    if (!state_.empty()) {
+      bool found = false;
+      for (auto& [name, time] : result_.state_times) {
+        if (name == state_) {
+          time += sim_->Time() - state_since_;
+          found = true;
+        }
+      }
+      if (!found) result_.state_times.emplace_back(state_, sim_->Time() - state_since_);
+    }
+    state_ = state;
+    state_since_ = sim_->Time();
+    Log(state + ": " + reason);
+  }
+
+  sim_->Step();
+  Judge(in_line && !done ? true : in_line);
+  if (ended_) return false;
+  if (on_step) on_step(*this);
+  Record();
+
+  if (failed) {
+    End(false, "the behaviour failed: " + reason);
+    return false;
+  }
+  if (done) {
+    const RobotPose p = sim_->TruePose();
+    if (line_) {
+      const ServicePointSpec& sp = scenario_.service_points[std::clamp(
+          service_, 0, static_cast<int>(scenario_.service_points.size()) - 1)];
+      const double d = std::hypot(p.x - sp.pose.x, p.y - sp.pose.y);
+      if (!entered_) {
+        End(false, "done without ever standing in line");
+      } else if (sim_->RobotPlace() > 0) {
+        End(false, "done with " + std::to_string(sim_->RobotPlace()) + " people still ahead");
+      } else if (d > config_->simulation.serve_distance_m) {
+        End(false, "stopped " + Fixed(d, 2) + " m from the point of service");
+      } else {
+        End(true, "served after " + std::to_string(result_.served_before) + " people");
+      }
+    } else {
+      const double d = std::hypot(p.x - scenario_.order_at.x, p.y - scenario_.order_at.y);
+      result_.delivered = sim_->CupInHolder() && d <= kDeliveredWithin;
+      End(result_.delivered,
+          result_.delivered
+              ? "delivered after " + std::to_string(result_.served_before) + " people were served"
+              : "came back " + Fixed(d, 2) + " m from the order place" +
+                    (sim_->CupInHolder() ? "" : " without a cup"));
+    }
+    return false;
+  }
+  return true;
+}
+
+TrialResult Trial::Run() {
+  while (Step()) {
+  }
+  return result_;
+}
+
+}  // namespace stand_in_line::sim
