@@ -191,7 +191,7 @@ behavior::StandInLineInput Trial::Sense() {
   in.robot = {odom.x, odom.y, odom.yaw};
   in.ranges = sim_->Ranges();
   in.answer = sim_->TakeAnswer();
-  Perceive(&in);
+  if (!script) Perceive(&in);
   return in;
 }
 
@@ -382,7 +382,14 @@ bool Trial::Step() {
   std::string state;
   bool in_line = false, done = false, failed = false;
   std::string reason;
-  if (line_) {
+  if (script) {
+    const ScriptCommand c = script(*this);
+    Act(c.goal, c.velocity, std::nullopt, std::nullopt, false);
+    state = c.state;
+    service_ = c.service;
+    in_line = c.in_line;
+    done = c.done;
+  } else if (line_) {
     const behavior::StandInLineOutput out = line_->Step(in);
     Act(out.goal, out.velocity, out.pan_tilt, out.speech, false);
     state = out.state_name;

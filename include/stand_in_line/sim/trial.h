@@ -129,6 +129,20 @@ class Trial {
   // Called after every step (for the ROS node or tests to watch); may be empty.
   std::function<void(const Trial&)> on_step;
 
+  // A scripted robot, for testing the judge (e.g. one that pushes in ahead of the line): when
+  // set, it is called every step instead of the behaviour (and no stereo frame is rendered or
+  // detected); its command drives the robot through the same go-to-goal driving and guard, and
+  // the judge treats `in_line` and `done` as it treats the behaviour's in-line states and done.
+  struct ScriptCommand {
+    std::optional<social::Pose2> goal;           // drive there (map frame)
+    std::optional<behavior::Velocity> velocity;  // or this velocity
+    bool in_line = false;  // the robot claims to stand in line (the judge's entry)
+    bool done = false;     // the robot claims to be served (ends the trial)
+    int service = 0;       // the service point (line) it stands in
+    std::string state = "Scripted";
+  };
+  std::function<ScriptCommand(const Trial&)> script;
+
   // Where the judge stands.
   bool Entered() const { return entered_; }
   const std::string& BehaviourState() const { return state_; }
