@@ -63,4 +63,4 @@ line_model:                     # the line of people as a chain of personal spac
   distance_tolerance_m: 0.15
   facing_tolerance_rad: 0.785398163397448
   max_bend_rad: 1.0471975511965976
-  at_service_m: 0.05
+  at_service_m: 0.3

@@ -43,5 +43,6 @@ robot:
   turn_in_place_rad: 0.35
   heading_gain: 1.5
   distance_gain: 0.8
-  stop_distance_m: 0.12
-  stop_cone_rad: 0.6
+  localization: mcl           # mcl (particle filter, config/navigation.yaml) | odometry
+  initial_spread_m: 0.10      # the filter starts spread around the known start pose
+  initial_spread_rad: 0.05

@@ -16,5 +16,6 @@ int RunRender(const Args& args, std::ostream& out, std::ostream& err);
 int RunPersonalSpace(const Args& args, std::ostream& out, std::ostream& err);
 int RunLine(const Args& args, std::ostream& out, std::ostream& err);
 int RunTrials(const Args& args, std::ostream& out, std::ostream& err);
+int RunCoffeeRun(const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace stand_in_line::tools

@@ -16,6 +16,7 @@ commands:
   personal-space  show the personal-space table or fit it to trials (paper §2)
   line     find the line of people at a point of service and where to join it
   trials   run headless simulated trials of a scenario and judge them
+  coffee-run  one simulated coffee errand (Table 2), told step by step
 
 Run 'sil <command> --help' for a command's options.
 )";
@@ -42,6 +43,9 @@ int main(int argc, char** argv) {
     }
     if (command == "line") return stand_in_line::tools::RunLine(args, std::cout, std::cerr);
     if (command == "trials") return stand_in_line::tools::RunTrials(args, std::cout, std::cerr);
+    if (command == "coffee-run") {
+      return stand_in_line::tools::RunCoffeeRun(args, std::cout, std::cerr);
+    }
   } catch (const std::exception& e) {
     std::cerr << "sil " << command << ": " << e.what() << "\n";
     return 1;

@@ -235,7 +235,7 @@ void Crowd::Step(double t, double dt) {
       const social::Pose2& service = line_geometry_.service;
       WalkTowards(&m, Position(service), service.yaw, dt);
       const double dist = std::hypot(m.spec.x - service.x, m.spec.y - service.y);
-      if (!m.serving && dist < kArrived) {
+      if (serving_on_ && !m.serving && dist < kArrived) {
         m.serving = true;
         m.service_end = t_end + Uniform(options_.service_time_min_s, options_.service_time_max_s);
       }
@@ -249,7 +249,7 @@ void Crowd::Step(double t, double dt) {
   // The served head leaves.
   if (!order.empty() && order[0] >= 0) {
     Member& head = people_[order[0]];
-    if (head.serving && t_end >= head.service_end) {
+    if (head.serving && t_end >= head.service_end - 1e-9) {  // (sums of dt round down)
       head.serving = false;
       head.role = Role::kLeaving;
       const double dir = line_geometry_.direction;
@@ -277,6 +277,17 @@ void Crowd::Step(double t, double dt) {
         m.spec.facing = perception::WrapAngle(m.spec.facing + Uniform(-turn, turn));
       }
     }
+  }
+}
+
+void Crowd::SetServing(bool on, double t) {
+  serving_on_ = on;
+  if (!on || line_.empty() || robot_in_line_) return;
+  Member& head = people_[line_.front()];
+  const social::Pose2& service = line_geometry_.service;
+  if (!head.serving && std::hypot(head.spec.x - service.x, head.spec.y - service.y) < kArrived) {
+    head.serving = true;
+    head.service_end = t + Uniform(options_.service_time_min_s, options_.service_time_max_s);
   }
 }
 

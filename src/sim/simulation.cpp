@@ -184,9 +184,11 @@ Simulation::Simulation(const Scenario& scenario, const RobotModel& robot, Simula
   }
 
   // The initial line settles (people step to their personal-space spacing) before time 0.
+  for (auto& c : crowds_) c->SetServing(false, 0.0);
   for (double t = -options_.warmup_s; t < -1e-9; t += options_.control_period_s) {
     for (auto& c : crowds_) c->Step(t, options_.control_period_s);
   }
+  for (auto& c : crowds_) c->SetServing(true, 0.0);  // the head's service starts at time 0
   SyncWorld();
 
   // Arrival times: a Poisson process from start_s to the time limit, plus the fixed ones.

@@ -46,8 +46,9 @@ RobotLoopOptions RobotLoopOptions::Load(OptionReader& reader) {
   reader.Get("turn_in_place_rad", &o.turn_in_place_rad);
   reader.Get("heading_gain", &o.heading_gain);
   reader.Get("distance_gain", &o.distance_gain);
-  reader.Get("stop_distance_m", &o.stop_distance_m);
-  reader.Get("stop_cone_rad", &o.stop_cone_rad);
+  reader.Get("localization", &o.localization);
+  reader.Get("initial_spread_m", &o.initial_spread_m);
+  reader.Get("initial_spread_rad", &o.initial_spread_rad);
   reader.Finish();
   o.Validate();
   return o;
@@ -59,8 +60,12 @@ void RobotLoopOptions::Validate() const {
   RequireInRange(turn_in_place_rad, 0.0, M_PI, kSection, "turn_in_place_rad");
   RequirePositive(heading_gain, kSection, "heading_gain");
   RequirePositive(distance_gain, kSection, "distance_gain");
-  RequireNonNegative(stop_distance_m, kSection, "stop_distance_m");
-  RequireInRange(stop_cone_rad, 0.0, M_PI, kSection, "stop_cone_rad");
+  if (localization != "mcl" && localization != "odometry") {
+    throw OptionError(std::string(kSection) + ".localization: must be mcl or odometry, got '" +
+                      localization + "'");
+  }
+  RequireNonNegative(initial_spread_m, kSection, "initial_spread_m");
+  RequireNonNegative(initial_spread_rad, kSection, "initial_spread_rad");
 }
 
 std::string FindPackageRoot(const std::string& start) {
@@ -89,6 +94,7 @@ TrialConfig TrialConfig::Load(const std::string& root) {
     sim.Finish();
   }
   c.perception = perception::PerceptionOptions::LoadFile((r / "config/perception.yaml").string());
+  c.navigation = navigation::NavigationOptions::LoadFile((r / "config/navigation.yaml").string());
   {
     OptionReader b = OptionReader::FromFile((r / "config/behavior.yaml").string());
     OptionReader line = b.Child("stand_in_line");
@@ -120,6 +126,11 @@ nlohmann::ordered_json TrialResult::ToJson() const {
   j["arrivals"] = arrivals;
   j["distance_m"] = distance_m;
   j["odometry_error_m"] = odometry_error_m;
+  j["localization_error_mean_m"] = localization_error_mean_m;
+  j["localization_error_max_m"] = localization_error_max_m;
+  j["localization_error_at_counter_m"] = localization_error_at_counter_m;
+  j["replans"] = replans;
+  j["guard_stops"] = guard_stops;
   j["delivered"] = delivered;
   j["final_state"] = final_state;
   nlohmann::ordered_json states = nlohmann::ordered_json::object();
@@ -129,7 +140,10 @@ nlohmann::ordered_json TrialResult::ToJson() const {
 }
 
 Trial::Trial(const Scenario& scenario, const TrialConfig& config, std::uint64_t seed)
-    : config_(&config), scenario_(scenario), detector_(config.perception) {
+    : config_(&config),
+      scenario_(scenario),
+      base_control_(config.navigation.base_control),
+      detector_(config.perception) {
   if (!config.robot) throw std::invalid_argument("Trial: the config has no robot model");
   sim_ = std::make_unique<Simulation>(scenario_, *config.robot, config.simulation, config.crowd,
                                       config.base, config.space, seed);
@@ -151,6 +165,73 @@ Trial::Trial(const Scenario& scenario, const TrialConfig& config, std::uint64_t 
   }
   result_.seed = seed;
   last_pose_ = sim_->TruePose();
+  last_odometry_ = sim_->Odometry();
+  const social::Pose2& start = scenario_.robot_start;
+  if (config.robot_loop.localization == "mcl") {
+    navigation::ParticleFilterOptions pf = config.navigation.particle_filter;
+    pf.seed = static_cast<std::uint32_t>(seed * 92821 + 7);
+    filter_.emplace(scenario_.map, pf);
+    filter_->Initialize(start, Eigen::Vector3d(config.robot_loop.initial_spread_m,
+                                               config.robot_loop.initial_spread_m,
+                                               config.robot_loop.initial_spread_rad));
+  }
+  navigator_.emplace(scenario_.map, config.navigation.planner, config.navigation.follower,
+                     config.navigation.navigator);
+}
+
+void Trial::Localize() {
+  const RobotPose o = sim_->Odometry();
+  // While standing in line the laser strip and sonar see mostly legs, not the map: the filter
+  // was measured to drift 0.5-0.8 m there (against 5-8 cm of dead reckoning over the few metres
+  // the line takes), so the estimate is carried on by odometry from where the filter left it,
+  // and the filter restarts around that pose when the errand navigates again.
+  bool line_phase = line_.has_value();
+  if (coffee_) {
+    const behavior::CoffeeState cs = coffee_->state();
+    line_phase = cs == behavior::CoffeeState::kStandInLine ||
+                 cs == behavior::CoffeeState::kPlaceOrder ||
+                 cs == behavior::CoffeeState::kWaitForCup || cs == behavior::CoffeeState::kThank;
+  }
+  if (line_phase && !dead_reckoning_) {
+    anchor_ = Estimate();
+    anchor_odometry_ = o;
+    dead_reckoning_ = true;
+  } else if (!line_phase && dead_reckoning_) {
+    const social::Pose2 here = Estimate();
+    dead_reckoning_ = false;
+    if (filter_) {
+      filter_->Initialize(here, Eigen::Vector3d(config_->robot_loop.initial_spread_m,
+                                                config_->robot_loop.initial_spread_m,
+                                                config_->robot_loop.initial_spread_rad));
+    }
+  }
+  if (filter_ && !dead_reckoning_) {
+    filter_->Predict({last_odometry_.x, last_odometry_.y, last_odometry_.yaw}, {o.x, o.y, o.yaw});
+    filter_->Update(sim_->Ranges());
+  }
+  last_odometry_ = o;
+  const social::Pose2 e = Estimate();
+  const RobotPose t = sim_->TruePose();
+  const double err = std::hypot(e.x - t.x, e.y - t.y);
+  loc_error_sum_ += err;
+  ++loc_samples_;
+  result_.localization_error_max_m = std::max(result_.localization_error_max_m, err);
+}
+
+social::Pose2 Trial::Estimate() const {
+  if (dead_reckoning_) {
+    // anchor + the odometry motion since the anchor, in the anchor's frame.
+    const RobotPose o = sim_->Odometry();
+    const double dx = o.x - anchor_odometry_.x, dy = o.y - anchor_odometry_.y;
+    const double c = std::cos(anchor_odometry_.yaw), s = std::sin(anchor_odometry_.yaw);
+    const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+    const double ca = std::cos(anchor_.yaw), sa = std::sin(anchor_.yaw);
+    return {anchor_.x + ca * lx - sa * ly, anchor_.y + sa * lx + ca * ly,
+            WrapAngle(anchor_.yaw + o.yaw - anchor_odometry_.yaw)};
+  }
+  if (filter_) return filter_->Estimate().pose;
+  const RobotPose o = sim_->Odometry();
+  return {o.x, o.y, o.yaw};
 }
 
 Trial::~Trial() = default;
@@ -161,7 +242,7 @@ void Trial::Perceive(behavior::StandInLineInput* in) {
   const Simulation::StereoFrame frame = sim_->RenderStereo();
   const perception::DetectionResult det =
       detector_.Detect(frame.images.left, frame.images.right, frame.calibration, frame.mount);
-  const RobotPose pose = sim_->Odometry();  // the robot's own estimate of where it stands
+  const social::Pose2 pose = Estimate();  // the robot's own estimate of where it stands
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const auto to_map = [&](double x, double y) {
     const double bx = x + frame.camera_offset.x(), by = y + frame.camera_offset.y();
@@ -182,13 +263,27 @@ void Trial::Perceive(behavior::StandInLineInput* in) {
   }
   in->fresh_detection = true;
   in->detection_time = frame.time;
+  if (state_.find("look") != std::string::npos) {
+    std::string seen = "detected " + std::to_string(in->people.size()) + ":";
+    for (const auto& p : in->people) {
+      seen += " (" + Fixed(p.x, 2) + ", " + Fixed(p.y, 2) + ", " + Fixed(p.facing * 180 / M_PI, 0) +
+              " deg)";
+    }
+    seen += "; truth:";
+    for (const SimPerson& p : sim_->People()) {
+      if (p.role == SimPerson::Role::kLeft) continue;
+      seen += " (" + Fixed(p.spec.x, 2) + ", " + Fixed(p.spec.y, 2) + ", " +
+              Fixed(p.spec.facing * 180 / M_PI, 0) + " deg)";
+    }
+    Log(seen);
+  }
 }
 
 behavior::StandInLineInput Trial::Sense() {
   behavior::StandInLineInput in;
   in.time = sim_->Time();
-  const RobotPose odom = sim_->Odometry();
-  in.robot = {odom.x, odom.y, odom.yaw};
+  Localize();
+  in.robot = Estimate();
   in.ranges = sim_->Ranges();
   in.answer = sim_->TakeAnswer();
   if (!script) Perceive(&in);
@@ -197,17 +292,24 @@ behavior::StandInLineInput Trial::Sense() {
 
 bool Trial::DriveTo(const social::Pose2& goal, double* v, double* w) const {
   const RobotLoopOptions& o = config_->robot_loop;
-  const RobotPose p = sim_->Odometry();
+  const social::Pose2 p = Estimate();
   const double dx = goal.x - p.x, dy = goal.y - p.y;
   const double d = std::hypot(dx, dy);
   // Tighter than the behaviour's goal tolerances (10 cm, 0.2 rad), so that it sees arrival.
-  constexpr double kAt = 0.06, kAligned = 0.08;
+  constexpr double kAt = 0.07, kAligned = 0.08;
+  // [m] a goal closer than this behind the robot is reached backing up, not by turning round.
+  constexpr double kBackUp = 0.4;
   *v = 0;
   *w = 0;
   if (d > kAt) {
-    const double e = WrapAngle(std::atan2(dy, dx) - p.yaw);
+    double e = WrapAngle(std::atan2(dy, dx) - p.yaw);
+    double sign = 1.0;
+    if (d < kBackUp && std::abs(e) > M_PI / 2) {
+      e = WrapAngle(e + M_PI);
+      sign = -1.0;
+    }
     *w = o.heading_gain * e;
-    if (std::abs(e) <= o.turn_in_place_rad) *v = o.distance_gain * d;
+    if (std::abs(e) <= o.turn_in_place_rad) *v = sign * o.distance_gain * d;
     return false;
   }
   const double e = WrapAngle(goal.yaw - p.yaw);
@@ -218,20 +320,33 @@ bool Trial::DriveTo(const social::Pose2& goal, double* v, double* w) const {
   return true;
 }
 
-void Trial::Guard(double* v) const {
-  if (*v <= 0) return;
-  const RobotLoopOptions& o = config_->robot_loop;
-  const double rim = config_->robot->BaseRadius() + o.stop_distance_m;
-  const behavior::RangeReadings& r = sim_->Ranges();
-  double nearest = std::numeric_limits<double>::infinity();
-  for (const auto& s : r.sonar) {
-    if (std::abs(WrapAngle(s.bearing)) <= o.stop_cone_rad) nearest = std::min(nearest, s.range);
+bool Trial::Navigate(const social::Pose2& goal, double* v, double* w) {
+  const social::Pose2 pose = Estimate();
+  if (!nav_goal_ || std::hypot(nav_goal_->x - goal.x, nav_goal_->y - goal.y) > 0.05 ||
+      std::abs(WrapAngle(nav_goal_->yaw - goal.yaw)) > 0.05) {
+    nav_goal_ = goal;
+    nav_failed_ = false;
+    const navigation::Plan& plan = navigator_->SetGoal(goal, true, pose, sim_->Time());
+    Log("navigation: planned " + Fixed(plan.length_m, 1) + " m to (" + Fixed(goal.x, 2) + ", " +
+        Fixed(goal.y, 2) + ")" + (plan.message.empty() ? "" : ": " + plan.message));
   }
-  for (const auto& q : r.laser) {
-    if (std::abs(std::atan2(q.y(), q.x())) <= o.stop_cone_rad)
-      nearest = std::min(nearest, q.norm());
+  navigation::NavigatorInput in;
+  in.time = sim_->Time();
+  in.pose = pose;
+  in.readings = sim_->Ranges();
+  in.base_blocked = blocked_;
+  const navigation::NavigatorOutput out = navigator_->Step(in);
+  if (out.replanned) {
+    ++result_.replans;
+    Log("navigation: re-planned" + (out.message.empty() ? "" : ": " + out.message));
   }
-  if (nearest < rim) *v = 0;
+  if (out.failed || navigator_->State() == navigation::NavState::kFailed) {
+    if (!nav_failed_) Log("navigation: failed: " + out.message);
+    nav_failed_ = true;
+  }
+  *v = out.velocity.v;
+  *w = out.velocity.w;
+  return out.arrived || navigator_->State() == navigation::NavState::kArrived;
 }
 
 void Trial::Act(const std::optional<social::Pose2>& goal,
@@ -248,11 +363,21 @@ void Trial::Act(const std::optional<social::Pose2>& goal,
   if (velocity) {
     v = velocity->v;
     w = velocity->w;
+  } else if (goal && use_navigator_) {
+    arrived_ = Navigate(*goal, &v, &w);
   } else if (goal) {
     arrived_ = DriveTo(*goal, &v, &w);
   }
-  Guard(&v);
-  sim_->Command(v, w);
+  if (!use_navigator_ && nav_goal_) {
+    navigator_->Cancel();
+    nav_goal_.reset();
+  }
+  // Base control is the last guard: every command goes through it (issue 5 §2).
+  const navigation::BaseControlOutput guarded =
+      base_control_.Step(sim_->Time(), {v, w}, sim_->Ranges(), sim_->Time(), sim_->Bumped());
+  blocked_ = guarded.blocked;
+  if (guarded.blocked) ++result_.guard_stops;
+  sim_->Command(guarded.velocity.v, guarded.velocity.w);
 }
 
 void Trial::Log(const std::string& text) { result_.log.emplace_back(sim_->Time(), text); }
@@ -269,6 +394,7 @@ void Trial::End(bool success, const std::string& reason) {
   result_.spacing_error_m = spacing_samples_ > 0 ? spacing_sum_ / spacing_samples_ : 0.0;
   const RobotPose t = sim_->TruePose(), o = sim_->Odometry();
   result_.odometry_error_m = std::hypot(t.x - o.x, t.y - o.y);
+  result_.localization_error_mean_m = loc_samples_ > 0 ? loc_error_sum_ / loc_samples_ : 0.0;
   if (!state_.empty()) {
     bool found = false;
     for (auto& [name, time] : result_.state_times) {
@@ -324,6 +450,15 @@ void Trial::Judge(bool in_line_state) {
     if (cuts > 0) {
       End(false, "line cut: entered ahead of " + std::to_string(cuts) + " people already in line");
       return;
+    }
+  }
+  if (entered_ && s.RobotLine() && s.RobotPlace() == 0 &&
+      result_.localization_error_at_counter_m < 0) {
+    const ServicePointSpec& sp = scenario_.service_points[*s.RobotLine()];
+    if (std::hypot(pose.x - sp.pose.x, pose.y - sp.pose.y) <=
+        config_->simulation.serve_distance_m) {
+      const social::Pose2 e = Estimate();
+      result_.localization_error_at_counter_m = std::hypot(e.x - pose.x, e.y - pose.y);
     }
   }
   if (entered_ && s.RobotLine()) {
@@ -406,11 +541,14 @@ bool Trial::Step() {
       order_given_ = true;
     }
     cin.navigation_arrived = arrived_;
+    cin.navigation_failed = nav_failed_;
     cin.speech_done = !sim_->Speaking();
     if (coffee_->state() == behavior::CoffeeState::kWaitForCup && in.fresh_detection) {
       cin.camera = sim_->RenderHolderView();
     }
     const behavior::CoffeeTaskOutput out = coffee_->Step(cin);
+    use_navigator_ = out.state == behavior::CoffeeState::kNavigateToCounter ||
+                     out.state == behavior::CoffeeState::kNavigateBack;
     Act(out.goal, out.velocity, out.pan_tilt, out.speech, false);
     state = out.state_name;
     const behavior::CoffeeState cs = out.state;
@@ -421,6 +559,7 @@ bool Trial::Step() {
     if (out.line) {
       state += "/" + out.line->state_name;
       service_ = out.line->service;
+      reason = out.line->reason;
     }
     done = out.done;
     failed = out.failed;

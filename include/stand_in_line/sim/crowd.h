@@ -82,6 +82,10 @@ class Crowd {
   void SetRobot(std::optional<social::Pose2> robot_pose, bool robot_in_line, int robot_place,
                 double robot_radius = 0.0);
 
+  // The attendant: with serving off (a warm-up before the scene starts) nobody is served and
+  // nobody leaves. Turning it on at time t serves a head already at the service pose from t.
+  void SetServing(bool on, double t);
+
   // Advances the crowd from time t to t + dt [s]. Throws std::invalid_argument for dt < 0.
   void Step(double t, double dt);
 
@@ -149,6 +153,7 @@ class Crowd {
   bool robot_in_line_ = false;
   int robot_place_ = 0;
   double robot_radius_ = 0.0;
+  bool serving_on_ = true;
 };
 
 }  // namespace stand_in_line::sim

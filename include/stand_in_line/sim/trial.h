@@ -27,6 +27,9 @@
 #include "stand_in_line/behavior/coffee_task.h"
 #include "stand_in_line/behavior/stand_in_line.h"
 #include "stand_in_line/common/options.h"
+#include "stand_in_line/navigation/base_control.h"
+#include "stand_in_line/navigation/navigator.h"
+#include "stand_in_line/navigation/particle_filter.h"
 #include "stand_in_line/perception/people_detector.h"
 #include "stand_in_line/sim/simulation.h"
 
@@ -43,9 +46,12 @@ struct RobotLoopOptions {
   double turn_in_place_rad = 0.35;
   double heading_gain = 1.5;   // [1/s]
   double distance_gain = 0.8;  // [1/s]
-  // [m] forward motion stops when sonar or laser sees something this close ahead of the rim.
-  double stop_distance_m = 0.12;
-  double stop_cone_rad = 0.6;  // [rad] half-angle of "ahead" for that stop
+  // Where the robot believes it is: "mcl" (navigation::ParticleFilter on odometry, laser and
+  // sonar against the map, issue 5) or "odometry" (dead reckoning).
+  std::string localization = "mcl";
+  // [m], [rad] the filter starts spread this much around the known start pose.
+  double initial_spread_m = 0.10;
+  double initial_spread_rad = 0.05;
 
   static RobotLoopOptions Load(OptionReader& reader);
   void Validate() const;
@@ -53,6 +59,7 @@ struct RobotLoopOptions {
 
 // Everything a trial loads, from the package's config files:
 //   config/sim.yaml         simulation, crowd, base, robot (RobotLoopOptions)
+//   config/navigation.yaml  localization, planning, path following, base control
 //   config/perception.yaml  the detector
 //   config/behavior.yaml    stand_in_line, coffee_task, line_model
 //   data/personal_space.yaml, urdf/xavier.urdf + urdf/xavier_sensors.yaml
@@ -62,6 +69,7 @@ struct TrialConfig {
   BaseMotionOptions base;
   RobotLoopOptions robot_loop;
   perception::PerceptionOptions perception;
+  navigation::NavigationOptions navigation;
   behavior::StandInLineOptions line;
   behavior::CoffeeTaskOptions coffee;
   social::LineOptions line_model;
@@ -88,8 +96,15 @@ struct TrialResult {
   int served_before = 0;         // people served while the robot was in line
   int arrivals = 0;
   double distance_m = 0;        // travelled (true path)
-  double odometry_error_m = 0;  // at the end (the robot's own pose estimate is odometry)
-  bool delivered = false;       // coffee task: the cup came back to where it was ordered
+  double odometry_error_m = 0;  // [m] of dead reckoning at the end
+  // [m] of the robot's pose estimate (localization): mean and max over the run, and when it
+  // reached the head of the line (-1: never).
+  double localization_error_mean_m = 0;
+  double localization_error_max_m = 0;
+  double localization_error_at_counter_m = -1;
+  int replans = 0;         // navigation re-plans
+  int guard_stops = 0;     // control cycles in which base control stopped a translation
+  bool delivered = false;  // coffee task: the cup came back to where it was ordered
   std::string final_state;
   std::vector<std::pair<std::string, double>> state_times;  // [s] per behaviour state
 
@@ -155,7 +170,10 @@ class Trial {
            const std::optional<behavior::PanTilt>& pan_tilt,
            const std::optional<std::string>& speech, bool in_line_state);
   bool DriveTo(const social::Pose2& goal, double* v, double* w) const;
-  void Guard(double* v) const;
+  // Navigation to a far goal (the coffee errand's legs): plan, follow, re-plan when blocked.
+  bool Navigate(const social::Pose2& goal, double* v, double* w);
+  void Localize();
+  social::Pose2 Estimate() const;
   void Judge(bool in_line_state);
   void End(bool success, const std::string& reason);
   void Record();
@@ -164,6 +182,19 @@ class Trial {
   const TrialConfig* config_;
   Scenario scenario_;
   std::unique_ptr<Simulation> sim_;
+  std::optional<navigation::ParticleFilter> filter_;
+  navigation::BaseControl base_control_;
+  std::optional<navigation::Navigator> navigator_;
+  std::optional<social::Pose2> nav_goal_;
+  bool nav_failed_ = false;
+  RobotPose last_odometry_;
+  double loc_error_sum_ = 0;
+  int loc_samples_ = 0;
+  bool blocked_ = false;
+  bool use_navigator_ = false;   // this cycle's goal is a navigation leg
+  bool dead_reckoning_ = false;  // in line: the estimate follows odometry from anchor_
+  social::Pose2 anchor_;
+  RobotPose anchor_odometry_;
   perception::PeopleDetector detector_;
   std::optional<behavior::StandInLine> line_;
   std::optional<behavior::CoffeeTask> coffee_;

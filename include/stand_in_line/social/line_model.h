@@ -31,7 +31,10 @@ struct LineOptions {
   // compared with the query direction.
   double max_bend_rad = 1.0471975511965976;  // 60 deg
   // A person within this of the point of service [m] is at it; no facing check for the head.
-  double at_service_m = 0.05;
+  // 0.3 m: the served customer faces the counter, and stereo (~5-10 cm) plus the robot's own
+  // pose error (~5 cm of heading error at 1.5 m) can put them on the counter side of the point,
+  // where "facing the point" would reverse (measured in the simulator's trials).
+  double at_service_m = 0.3;
 
   static LineOptions Load(OptionReader& reader);  // keys as the member names
   void Validate() const;                          // throws OptionError naming the key
