@@ -10,7 +10,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED)
+# ROS 1 from Debian 12's packages. Only stand_in_line_ros and the nodes use these; the core and
+# the simulator link none of them (the ctest no_ros_in_core checks their sources).
+set(SIL_ROS_COMPONENTS
+  roscpp std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs diagnostic_msgs
+  actionlib actionlib_msgs move_base_msgs message_filters tf2_ros cv_bridge dynamic_reconfigure)
+find_package(catkin REQUIRED COMPONENTS message_generation ${SIL_ROS_COMPONENTS})
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
@@ -18,17 +23,30 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Bullet REQUIRED)
 find_package(urdfdom REQUIRED)
 
+# --- ROS interfaces: messages, actions, dynamic_reconfigure (all before catkin_package) ---------
+add_message_files(DIRECTORY msg FILES Person.msg PersonArray.msg LineState.msg)
+add_action_files(DIRECTORY action FILES StandInLine.action BuyCoffee.action)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
+generate_dynamic_reconfigure_options(cfg/StereoVision.cfg)
+
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES stand_in_line_core stand_in_line_sim
+  LIBRARIES stand_in_line_core stand_in_line_sim stand_in_line_speech stand_in_line_ros
+  CATKIN_DEPENDS message_runtime ${SIL_ROS_COMPONENTS}
 )
+
+# catkin_lint (a ctest below): the scripts in scripts/ are developer tools, not installed; the
+# libraries export the include paths of Debian's OpenCV, Bullet, urdfdom and ROS, which
+# catkin_package's CATKIN_DEPENDS and the system's packages provide to users.
+#catkin_lint: ignore uninstalled_script external_interface_path
 
 # Warnings are errors on the project's own targets only.
 set(SIL_WARNINGS -Wall -Wextra -Werror)
 
 # --- core: no ROS, no Bullet -------------------------------------------------------------------
 file(GLOB SIL_CORE_SOURCES CONFIGURE_DEPENDS
-  src/common/*.cpp src/perception/*.cpp src/social/*.cpp src/behavior/*.cpp src/navigation/*.cpp)
+  src/common/*.cpp src/perception/*.cpp src/social/*.cpp src/behavior/*.cpp src/navigation/*.cpp
+  src/control/*.cpp)
 add_library(stand_in_line_core ${SIL_CORE_SOURCES})
 target_include_directories(stand_in_line_core PUBLIC include)
 target_link_libraries(stand_in_line_core PUBLIC
@@ -44,17 +62,56 @@ target_include_directories(stand_in_line_sim SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS
 target_link_libraries(stand_in_line_sim PUBLIC stand_in_line_core ${BULLET_LIBRARIES} urdfdom::urdfdom_model)
 target_compile_options(stand_in_line_sim PRIVATE ${SIL_WARNINGS})
 
+# --- speech: espeak-ng synthesis to WAV files, no ROS ------------------------------------------
+find_path(ESPEAK_NG_INCLUDE_DIR espeak-ng/speak_lib.h REQUIRED)
+find_library(ESPEAK_NG_LIBRARY espeak-ng REQUIRED)
+file(GLOB SIL_SPEECH_SOURCES CONFIGURE_DEPENDS src/speech/*.cpp)
+add_library(stand_in_line_speech ${SIL_SPEECH_SOURCES})
+target_include_directories(stand_in_line_speech PUBLIC include)
+target_include_directories(stand_in_line_speech SYSTEM PRIVATE ${ESPEAK_NG_INCLUDE_DIR})
+target_link_libraries(stand_in_line_speech PRIVATE ${ESPEAK_NG_LIBRARY})
+target_compile_options(stand_in_line_speech PRIVATE ${SIL_WARNINGS})
+
+# --- ROS: the shared node helper and the conversions (src/ros), then one node per nodes/*.cpp ---
+file(GLOB SIL_ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
+add_library(stand_in_line_ros ${SIL_ROS_SOURCES})
+target_include_directories(stand_in_line_ros PUBLIC include)
+target_include_directories(stand_in_line_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(stand_in_line_ros PUBLIC
+  stand_in_line_core stand_in_line_speech ${catkin_LIBRARIES} urdfdom::urdfdom_model)
+target_compile_options(stand_in_line_ros PRIVATE ${SIL_WARNINGS})
+# Generated message, action and dynamic_reconfigure headers come first.
+add_dependencies(stand_in_line_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg
+  ${catkin_EXPORTED_TARGETS})
+
+# nodes/<name>.cpp is the node <name> (rosrun stand_in_line <name>); its target is
+# sil_<name>_node so that a node may share a name with the package or another target. Every node
+# links the ROS layer, the simulator and speech; a main is init -> options -> construct -> spin
+# through stand_in_line_ros::RunNode (include/stand_in_line/ros/node.h).
+file(GLOB SIL_NODE_SOURCES CONFIGURE_DEPENDS nodes/*.cpp)
+set(SIL_NODE_TARGETS "")
+foreach(src ${SIL_NODE_SOURCES})
+  get_filename_component(node ${src} NAME_WE)
+  add_executable(sil_${node}_node ${src})
+  set_target_properties(sil_${node}_node PROPERTIES OUTPUT_NAME ${node})
+  target_link_libraries(sil_${node}_node PRIVATE stand_in_line_ros stand_in_line_sim
+    stand_in_line_speech)
+  target_compile_options(sil_${node}_node PRIVATE ${SIL_WARNINGS})
+  list(APPEND SIL_NODE_TARGETS sil_${node}_node)
+endforeach()
+
 # --- the CLI ----------------------------------------------------------------------------------
 file(GLOB SIL_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
 add_executable(sil ${SIL_TOOL_SOURCES})
 target_link_libraries(sil PRIVATE stand_in_line_sim)
 target_compile_options(sil PRIVATE ${SIL_WARNINGS})
 
-install(TARGETS stand_in_line_core stand_in_line_sim
+install(TARGETS stand_in_line_core stand_in_line_sim stand_in_line_speech stand_in_line_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS sil RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS sil ${SIL_NODE_TARGETS} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+# When launch/ exists, add it here (catkin_lint: an install of a missing directory is an error).
 install(DIRECTORY config data urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # --- benchmarks -------------------------------------------------------------------------------
@@ -62,9 +119,13 @@ install(DIRECTORY config data urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATIO
 add_executable(detection_accuracy bench/detection_accuracy.cpp)
 target_link_libraries(detection_accuracy PRIVATE stand_in_line_sim)
 target_compile_options(detection_accuracy PRIVATE ${SIL_WARNINGS})
-find_package(benchmark QUIET)
-find_package(PCL QUIET COMPONENTS common search segmentation kdtree)
-if(benchmark_FOUND AND PCL_FOUND)
+install(TARGETS detection_accuracy RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# Google Benchmark and PCL are test dependencies (package.xml): only with testing on.
+if(CATKIN_ENABLE_TESTING)
+  find_package(benchmark QUIET)
+  find_package(PCL QUIET COMPONENTS common search segmentation kdtree)
+endif()
+if(CATKIN_ENABLE_TESTING AND benchmark_FOUND AND PCL_FOUND)
   file(GLOB SIL_BENCH_SOURCES CONFIGURE_DEPENDS bench/*_bench.cpp)
   foreach(src ${SIL_BENCH_SOURCES})
     get_filename_component(name ${src} NAME_WE)
@@ -78,16 +139,47 @@ endif()
 
 # --- tests: one gtest per unit, test/<area>/<unit>_test.cpp -----------------------------------
 if(CATKIN_ENABLE_TESTING)
+  # Tests under test/ros/ link the ROS layer; every other gtest links no ROS library.
   file(GLOB_RECURSE SIL_TEST_SOURCES CONFIGURE_DEPENDS test/*_test.cpp)
   foreach(src ${SIL_TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${name} stand_in_line_sim gtest_main)
+    target_link_libraries(${name} stand_in_line_sim stand_in_line_speech gtest_main)
+    if(src MATCHES "/test/ros/")
+      target_link_libraries(${name} stand_in_line_ros)
+    endif()
     target_compile_options(${name} PRIVATE ${SIL_WARNINGS})
     target_compile_definitions(${name} PRIVATE
       SIL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" SIL_BINARY="$<TARGET_FILE:sil>")
     add_dependencies(${name} sil)
   endforeach()
+  # Node-interface tests (test/ros/*.test): each .test file runs the nodes it names and one
+  # gtest node, test/ros/<name>_rostest.cpp, built as the executable <name>_rostest.
+  find_package(rostest REQUIRED)
+  file(GLOB SIL_ROSTEST_SOURCES CONFIGURE_DEPENDS test/ros/*_rostest.cpp)
+  foreach(src ${SIL_ROSTEST_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} EXCLUDE_FROM_ALL ${src})
+    target_link_libraries(${name} stand_in_line_ros ${GTEST_LIBRARIES} gtest_main)
+    target_compile_options(${name} PRIVATE ${SIL_WARNINGS})
+    target_compile_definitions(${name} PRIVATE SIL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    add_dependencies(tests ${name} ${SIL_NODE_TARGETS})
+  endforeach()
+  file(GLOB SIL_ROSTEST_FILES CONFIGURE_DEPENDS test/ros/*.test)
+  foreach(test_file ${SIL_ROSTEST_FILES})
+    add_rostest(${test_file})
+  endforeach()
+  # Every launch file parses and names only nodes and arguments that exist.
+  find_package(roslaunch REQUIRED)
+  file(GLOB_RECURSE SIL_LAUNCH_FILES CONFIGURE_DEPENDS launch/*.launch)
+  foreach(launch_file ${SIL_LAUNCH_FILES})
+    roslaunch_add_file_check(${launch_file})
+  endforeach()
+  # catkin_lint: package.xml and this file agree (no errors, no warnings).
+  find_program(CATKIN_LINT catkin_lint)
+  if(CATKIN_LINT)
+    add_test(NAME catkin_lint COMMAND ${CATKIN_LINT} -W1 --strict ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
   # The core and the simulator must not include ROS headers (DESIGN.md).
   add_test(NAME no_ros_in_core
     COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR} -P

@@ -21,8 +21,31 @@
   <depend>bullet</depend>
   <depend>urdfdom</depend>
 
+  <!-- The ROS 1 layer (nodes, messages, actions, dynamic_reconfigure) and real speech. -->
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <depend>roscpp</depend>
+  <depend>std_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
+  <depend>move_base_msgs</depend>
+  <depend>message_filters</depend>
+  <depend>tf2_ros</depend>
+  <depend>cv_bridge</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>libespeak-ng-dev</depend>
+  <exec_depend>ros_base</exec_depend>
+
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
   <test_depend>libpcl-all-dev</test_depend>
   <test_depend>clang-format</test_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
+  <test_depend>catkin_lint</test_depend>
 </package>

@@ -1,0 +1,93 @@
+#pragma once
+
+// Core <-> ROS message conversions, all in one place (DESIGN.md; cartographer_ros's ToRos/FromRos).
+// Free functions, no node handle, no clock: each is a pure mapping with a round-trip test in
+// test/ros/conversions_test.cpp.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <std_msgs/Header.h>
+#include <opencv2/core.hpp>
+
+#include "stand_in_line/LineState.h"
+#include "stand_in_line/PersonArray.h"
+#include "stand_in_line/perception/camera.h"
+#include "stand_in_line/perception/person.h"
+#include "stand_in_line/social/line_model.h"
+
+namespace stand_in_line_ros {
+
+// How sure a detection is and how far off it may be: what a stand_in_line/Person carries beyond
+// the detector's own output. The paper gives no error model; the defaults are chosen as follows.
+struct PersonErrorModel {
+  // [px] disparity noise after sub-pixel refinement (stereo_matcher.h's refine step); stereo
+  // range noise then grows as range^2 * sigma_d / (fx * baseline).
+  double disparity_sigma_px = 0.25;
+  // [m] floor under the position noise in every direction: the end-to-end test puts 24 of 25
+  // rendered people within 5 cm (README, "Performance").
+  double min_position_sigma_m = 0.05;
+  // [rad] facing noise: the same test's bound of 20 deg.
+  double facing_sigma_rad = 20.0 * M_PI / 180.0;
+  // Stereo geometry, for the range term (from the calibration).
+  double fx = 0.0;        // [px]
+  double baseline = 0.0;  // [m]
+  // The chest model, for the confidence: the ellipse's semi-axes [m] and the width of one slice
+  // column [m] (perception/hough.h, landmarks.h).
+  double ellipse_a_m = 0.21;
+  double ellipse_b_m = 0.12;
+  double slice_column_m = 0.01;
+};
+
+// Confidence in [0, 1]: the chest ellipse's Hough score (the chest-slice points on its rim) over
+// the number of slice columns a chest of the model's size would show the camera at that bearing
+// and inclination. 1 = the whole visible rim voted.
+double DetectionConfidence(const stand_in_line::perception::DetectedPerson& person,
+                           const PersonErrorModel& model);
+
+// Row-major 3x3 covariance of (x, y, facing): range noise along the camera's bearing to the
+// person (floored by min_position_sigma_m), min_position_sigma_m across it, facing_sigma_rad^2.
+std::vector<double> DetectionCovariance(const stand_in_line::perception::DetectedPerson& person,
+                                        const PersonErrorModel& model);
+
+stand_in_line::Person ToRos(const stand_in_line::perception::DetectedPerson& person,
+                            const PersonErrorModel& model);
+stand_in_line::PersonArray ToRos(
+    const std::vector<stand_in_line::perception::DetectedPerson>& people,
+    const std_msgs::Header& header, const PersonErrorModel& model);
+// The detector's fields back (the Hough score is not carried: it comes back as 0).
+stand_in_line::perception::DetectedPerson FromRos(const stand_in_line::Person& person);
+std::vector<stand_in_line::perception::DetectedPerson> FromRos(
+    const stand_in_line::PersonArray& people);
+
+// The line of people as LineModel found it among `people` (LineResult's indices point into
+// them): the people in line from the head, end = the last of them (-1: nobody in line), the join
+// pose, the query's service point and direction (the end's local direction when two or more are
+// in line), and the robot's place and behaviour state as given.
+stand_in_line::LineState ToRos(const std::vector<stand_in_line::perception::DetectedPerson>& people,
+                               const stand_in_line::social::LineQuery& query,
+                               const stand_in_line::social::LineResult& result,
+                               const std_msgs::Header& header, int robot_place,
+                               const std::string& robot_state, const PersonErrorModel& model);
+
+// A sensor_msgs/Image as the 8-bit grey image the detector takes. Accepts mono8, mono16 (scaled
+// by 1/256), rgb8, bgr8, rgba8, bgra8; any other encoding, or a size that does not match
+// step and data, throws std::invalid_argument naming the encoding or the sizes.
+cv::Mat GreyFromRos(const sensor_msgs::Image& image);
+// A cv::Mat (CV_8UC1 -> mono8, CV_8UC3 -> bgr8, CV_16UC1 -> mono16, CV_32FC1 -> 32FC1) as an
+// Image; other types throw std::invalid_argument.
+sensor_msgs::Image ToRos(const cv::Mat& image, const std_msgs::Header& header);
+
+// camera_info <-> the core's CameraInfo (same fields, same row-major layout).
+stand_in_line::perception::CameraInfo FromRos(const sensor_msgs::CameraInfo& info);
+sensor_msgs::CameraInfo ToRos(const stand_in_line::perception::CameraInfo& info,
+                              const std_msgs::Header& header);
+// The rectified pair from the two camera_info messages; throws std::runtime_error when it is not
+// a rectified horizontal pair (perception::StereoCalibration::FromCameraInfo).
+stand_in_line::perception::StereoCalibration CalibrationFromRos(
+    const sensor_msgs::CameraInfo& left, const sensor_msgs::CameraInfo& right);
+
+}  // namespace stand_in_line_ros

@@ -1,0 +1,120 @@
+#pragma once
+
+// What every node's main does, in one place (DESIGN.md: init -> load options -> construct -> spin).
+// A node is a class constructed from its node handles; its constructor reads its parameters
+// through NodeParams and its core options through LoadOptions, and throws on anything bad. RunNode
+// turns such a throw into one ROS_FATAL line naming the problem and a non-zero exit.
+//
+//   int main(int argc, char** argv) {
+//     return stand_in_line_ros::RunNode<stand_in_line_ros::StereoVisionNode>(argc, argv,
+//                                                                           "stereo_vision");
+//   }
+
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <ros/ros.h>
+
+#include "stand_in_line/common/options.h"
+
+namespace stand_in_line_ros {
+
+// The private parameters (~name) of a node. Every parameter read is remembered, so that Finish
+// can reject the ones that are set but never read: a misspelled parameter is an error, not a
+// silent default.
+class NodeParams {
+ public:
+  explicit NodeParams(const ros::NodeHandle& private_nh);
+
+  // ~key, or `fallback` when unset. A value of the wrong type throws stand_in_line::OptionError.
+  template <typename T>
+  T Get(const std::string& key, const T& fallback);
+  // ~key; throws OptionError when unset.
+  template <typename T>
+  T Require(const std::string& key);
+
+  // The file named by ~config ("" when unset): the node's core options as YAML.
+  std::string ConfigPath();
+
+  // Throws OptionError naming every private parameter that is set but was neither read nor
+  // listed in `also_known` (e.g. the parameters a dynamic_reconfigure server keeps under ~).
+  void Finish(const std::vector<std::string>& also_known = {});
+
+  const ros::NodeHandle& handle() const { return nh_; }
+
+ private:
+  ros::NodeHandle nh_;
+  std::vector<std::string> used_;
+};
+
+// Loads an options struct with the project's loader: Options::Load(OptionReader&) over the YAML
+// file `path` (unknown keys are errors), then Options::Validate(); an empty path gives the
+// defaults, validated. Throws OptionError naming the file and the key.
+template <typename Options>
+Options LoadOptions(const std::string& path) {
+  Options options;
+  if (!path.empty()) {
+    auto reader = stand_in_line::OptionReader::FromFile(path);
+    options = Options::Load(reader);
+    reader.Finish();
+  }
+  options.Validate();
+  return options;
+}
+
+// $ROS_HOME, or ~/.ros when it is unset (as roslaunch and rosout use it).
+std::string RosHome();
+
+// ros::init(argc, argv, name); constructs Node(node_handle, private_node_handle); spins with
+// `threads` threads (1 = ros::spin) until shutdown. Returns 0 on a clean shutdown and 1 when the
+// construction threw (bad parameters or options), after one ROS_FATAL line with the reason.
+template <typename Node>
+int RunNode(int argc, char** argv, const std::string& name, int threads = 1) {
+  ros::init(argc, argv, name);
+  ros::NodeHandle nh;
+  ros::NodeHandle private_nh("~");
+  try {
+    Node node(nh, private_nh);
+    if (threads <= 1) {
+      ros::spin();
+    } else {
+      ros::MultiThreadedSpinner spinner(static_cast<uint32_t>(threads));
+      spinner.spin();
+    }
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s: %s", ros::this_node::getName().c_str(), e.what());
+    // Let rosout take the message before the process goes.
+    ros::Duration(0.2).sleep();
+    return 1;
+  }
+  return 0;
+}
+
+// Template implementations.
+
+template <typename T>
+T NodeParams::Get(const std::string& key, const T& fallback) {
+  used_.push_back(key);
+  if (!nh_.hasParam(key)) return fallback;
+  T value{};
+  if (!nh_.getParam(key, value)) {
+    throw stand_in_line::OptionError(nh_.resolveName(key) + ": wrong type");
+  }
+  return value;
+}
+
+template <typename T>
+T NodeParams::Require(const std::string& key) {
+  used_.push_back(key);
+  T value{};
+  if (!nh_.hasParam(key)) {
+    throw stand_in_line::OptionError(nh_.resolveName(key) + ": required parameter is not set");
+  }
+  if (!nh_.getParam(key, value)) {
+    throw stand_in_line::OptionError(nh_.resolveName(key) + ": wrong type");
+  }
+  return value;
+}
+
+}  // namespace stand_in_line_ros

@@ -1,0 +1,98 @@
+#pragma once
+
+// stereo_vision: the paper's Table 1 on the image topics.
+//
+// Subscribes (time-synchronised by message_filters, approximate policy):
+//   left/image_rect, right/image_rect   sensor_msgs/Image, rectified (mono8, mono16, rgb8, bgr8,
+//                                       rgba8 or bgra8)
+//   left/camera_info, right/camera_info sensor_msgs/CameraInfo of the rectified pair
+//   joint_states                        sensor_msgs/JointState: the head's pan and tilt (optional)
+// Publishes:
+//   people          stand_in_line/PersonArray, stamped with the left image's time
+//   people_markers  visualization_msgs/MarkerArray: the paper's Figure 8 per person (chest
+//                   ellipse, head circle, facing arrow)
+//   /diagnostics    diagnostic_msgs/DiagnosticArray: the stages' times [ms] and the counts
+// Parameters (private; an unknown one is an error):
+//   ~config           perception YAML (config/perception.yaml's keys); default: built-in defaults
+//   ~frame_id         frame of the people (default "base_link"; the detector's frame is the floor
+//                     under the left camera, x forward: see perception/camera.h)
+//   ~camera_height    [m] optical centre above the floor (default 1.4)
+//   ~pan_joint, ~tilt_joint  joint names in joint_states (default "pan_joint", "tilt_joint")
+//   ~sync_queue_size  message_filters queue (default 5)
+//   ~disparity_sigma_px, ~min_position_sigma_m, ~facing_sigma_rad  the error model of
+//                     stand_in_line/Person's covariance (conversions.h: PersonErrorModel)
+// dynamic_reconfigure (cfg/StereoVision.cfg): the detection thresholds, starting from ~config's.
+// A bad message (encoding, size, calibration) is logged with ROS_ERROR and dropped.
+
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <dynamic_reconfigure/server.h>
+#include <message_filters/subscriber.h>
+#include <message_filters/sync_policies/approximate_time.h>
+#include <message_filters/synchronizer.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
+#include <visualization_msgs/MarkerArray.h>
+#include <boost/thread/recursive_mutex.hpp>
+
+#include "stand_in_line/StereoVisionConfig.h"
+#include "stand_in_line/perception/people_detector.h"
+#include "stand_in_line/ros/conversions.h"
+
+namespace stand_in_line_ros {
+
+// The Figure 8 drawing of each person, in `header`'s frame: a DELETEALL, then per person i the
+// chest ellipse (ns "chest", LINE_STRIP at chest height), the head circle (ns "head", LINE_STRIP
+// at head height) and the facing arrow (ns "facing", ARROW from the body centre), all id i.
+visualization_msgs::MarkerArray PeopleMarkers(
+    const std::vector<stand_in_line::perception::DetectedPerson>& people,
+    const stand_in_line::perception::HoughOptions& model, const std_msgs::Header& header);
+
+class StereoVisionNode {
+ public:
+  // Throws OptionError on a bad parameter or option (RunNode reports it and exits 1).
+  StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+
+ private:
+  using Policy = message_filters::sync_policies::ApproximateTime<
+      sensor_msgs::Image, sensor_msgs::Image, sensor_msgs::CameraInfo, sensor_msgs::CameraInfo>;
+
+  void OnPair(const sensor_msgs::ImageConstPtr& left, const sensor_msgs::ImageConstPtr& right,
+              const sensor_msgs::CameraInfoConstPtr& left_info,
+              const sensor_msgs::CameraInfoConstPtr& right_info);
+  void OnJoints(const sensor_msgs::JointState& joints);
+  void OnReconfigure(const stand_in_line::StereoVisionConfig& config);
+  void PublishDiagnostics(const stand_in_line::perception::DetectionResult& result,
+                          const ros::Time& stamp, double total_ms);
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle private_nh_;
+  std::string frame_id_;
+  std::string pan_joint_;
+  std::string tilt_joint_;
+  stand_in_line::perception::CameraMount mount_;
+  PersonErrorModel error_model_;
+
+  std::mutex mutex_;  // guards options_ and detector_ (reconfigure vs. images)
+  stand_in_line::perception::PerceptionOptions options_;
+  std::unique_ptr<stand_in_line::perception::PeopleDetector> detector_;
+
+  ros::Publisher people_pub_;
+  ros::Publisher markers_pub_;
+  ros::Publisher diagnostics_pub_;
+  ros::Subscriber joints_sub_;
+  message_filters::Subscriber<sensor_msgs::Image> left_sub_;
+  message_filters::Subscriber<sensor_msgs::Image> right_sub_;
+  message_filters::Subscriber<sensor_msgs::CameraInfo> left_info_sub_;
+  message_filters::Subscriber<sensor_msgs::CameraInfo> right_info_sub_;
+  std::unique_ptr<message_filters::Synchronizer<Policy>> sync_;
+  std::unique_ptr<dynamic_reconfigure::Server<stand_in_line::StereoVisionConfig>> reconfigure_;
+  boost::recursive_mutex reconfigure_mutex_;  // dynamic_reconfigure::Server wants this type
+};
+
+}  // namespace stand_in_line_ros

@@ -1,0 +1,48 @@
+#pragma once
+
+// text_to_speech: real speech with espeak-ng (the Text-to-Speech module of the paper's Figure 12).
+//
+// Subscribes:
+//   speech/say     std_msgs/String   an utterance; utterances are spoken in order
+// Publishes:
+//   speech/done   std_msgs/String   the utterance, once its WAV is written (and played)
+//   speech/file   std_msgs/String   the WAV file of that utterance (before done)
+// Parameters (private; an unknown one is an error):
+//   ~config      speech YAML (config/speech.yaml's keys: voice, rate_wpm, pitch, volume,
+//                word_gap_10ms); default: built-in defaults
+//   ~output_dir  where the WAV files go (default $ROS_HOME/speech); files are NNNNNN.wav,
+//                numbered on from the highest number already there
+//   ~play        "auto" (default: with aplay when a playback device exists under /dev/snd),
+//                "always" (always run ~player; a failure is logged) or "never"
+//   ~player      the playing command, given the file as its last argument (default "aplay -q")
+
+#include <string>
+
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+
+#include "stand_in_line/speech/speech_synthesizer.h"
+
+namespace stand_in_line_ros {
+
+// True when a sound playback device exists (/dev/snd/pcmC*D*p).
+bool HavePlaybackDevice();
+
+class TextToSpeechNode {
+ public:
+  TextToSpeechNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+
+ private:
+  void OnSay(const std_msgs::String& msg);
+
+  stand_in_line::speech::SpeechSynthesizer synthesizer_;
+  std::string output_dir_;
+  std::string player_;
+  bool play_ = false;
+  int next_number_ = 0;
+  ros::Publisher done_pub_;
+  ros::Publisher file_pub_;
+  ros::Subscriber say_sub_;
+};
+
+}  // namespace stand_in_line_ros

@@ -1,0 +1,277 @@
+#include "stand_in_line/ros/stereo_vision_node.h"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <string>
+
+#include <geometry_msgs/Point.h>
+
+#include "stand_in_line/ros/node.h"
+
+namespace stand_in_line_ros {
+
+using stand_in_line::perception::DetectedPerson;
+using stand_in_line::perception::PeopleDetector;
+using stand_in_line::perception::PerceptionOptions;
+using visualization_msgs::Marker;
+
+namespace {
+
+double MonotonicSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The names the dynamic_reconfigure server keeps under ~ (cfg/StereoVision.cfg).
+const std::vector<std::string> kReconfigureParams = {"uniqueness_ratio",
+                                                     "texture_threshold",
+                                                     "min_correlation",
+                                                     "max_depth_m",
+                                                     "max_gap_m",
+                                                     "tolerance_m",
+                                                     "min_points",
+                                                     "min_top_height_m",
+                                                     "max_top_height_m",
+                                                     "min_slice_points",
+                                                     "stereo",
+                                                     "distance_map",
+                                                     "people"};
+
+Marker BaseMarker(const std_msgs::Header& header, const std::string& ns, int id, int type) {
+  Marker m;
+  m.header = header;
+  m.ns = ns;
+  m.id = id;
+  m.type = type;
+  m.action = Marker::ADD;
+  m.pose.orientation.w = 1.0;
+  m.color.a = 1.0;
+  return m;
+}
+
+geometry_msgs::Point Point(double x, double y, double z) {
+  geometry_msgs::Point p;
+  p.x = x;
+  p.y = y;
+  p.z = z;
+  return p;
+}
+
+}  // namespace
+
+visualization_msgs::MarkerArray PeopleMarkers(const std::vector<DetectedPerson>& people,
+                                              const stand_in_line::perception::HoughOptions& model,
+                                              const std_msgs::Header& header) {
+  constexpr int kRimPoints = 48;
+  visualization_msgs::MarkerArray array;
+  Marker clear;
+  clear.header = header;
+  clear.action = Marker::DELETEALL;
+  array.markers.push_back(clear);
+  for (size_t i = 0; i < people.size(); ++i) {
+    const DetectedPerson& p = people[i];
+    const int id = static_cast<int>(i);
+    // Chest ellipse: semi-axes of the Hough model, major axis along ellipse_theta (blue).
+    Marker chest = BaseMarker(header, "chest", id, Marker::LINE_STRIP);
+    chest.scale.x = 0.02;
+    chest.color.b = 1.0;
+    chest.color.g = 0.3;
+    const double c = std::cos(p.ellipse_theta);
+    const double s = std::sin(p.ellipse_theta);
+    for (int k = 0; k <= kRimPoints; ++k) {
+      const double t = 2.0 * M_PI * k / kRimPoints;
+      const double u = model.ellipse_a_m * std::cos(t);
+      const double v = model.ellipse_b_m * std::sin(t);
+      chest.points.push_back(Point(p.x + c * u - s * v, p.y + s * u + c * v, p.chest_height));
+    }
+    array.markers.push_back(chest);
+    // Head circle (yellow).
+    Marker head = BaseMarker(header, "head", id, Marker::LINE_STRIP);
+    head.scale.x = 0.015;
+    head.color.r = 1.0;
+    head.color.g = 0.85;
+    for (int k = 0; k <= kRimPoints; ++k) {
+      const double t = 2.0 * M_PI * k / kRimPoints;
+      head.points.push_back(Point(p.head_x + model.head_radius_m * std::cos(t),
+                                  p.head_y + model.head_radius_m * std::sin(t), p.head_height));
+    }
+    array.markers.push_back(head);
+    // Facing arrow from the body centre, 0.5 m long (red).
+    Marker facing = BaseMarker(header, "facing", id, Marker::ARROW);
+    facing.scale.x = 0.03;  // shaft diameter
+    facing.scale.y = 0.07;  // head diameter
+    facing.scale.z = 0.1;   // head length
+    facing.color.r = 1.0;
+    facing.points.push_back(Point(p.x, p.y, p.chest_height));
+    facing.points.push_back(
+        Point(p.x + 0.5 * std::cos(p.facing), p.y + 0.5 * std::sin(p.facing), p.chest_height));
+    array.markers.push_back(facing);
+  }
+  return array;
+}
+
+StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : nh_(nh), private_nh_(private_nh) {
+  NodeParams params(private_nh_);
+  options_ = LoadOptions<PerceptionOptions>(params.ConfigPath());
+  frame_id_ = params.Get<std::string>("frame_id", "base_link");
+  mount_.height_m = params.Get("camera_height", mount_.height_m);
+  if (!(mount_.height_m > 0.0 && mount_.height_m < 5.0)) {
+    throw stand_in_line::OptionError(private_nh_.resolveName("camera_height") +
+                                     ": must be in (0, 5) m");
+  }
+  pan_joint_ = params.Get<std::string>("pan_joint", "pan_joint");
+  tilt_joint_ = params.Get<std::string>("tilt_joint", "tilt_joint");
+  const int queue = params.Get("sync_queue_size", 5);
+  if (queue < 1) {
+    throw stand_in_line::OptionError(private_nh_.resolveName("sync_queue_size") + ": must be >= 1");
+  }
+  error_model_.disparity_sigma_px =
+      params.Get("disparity_sigma_px", error_model_.disparity_sigma_px);
+  error_model_.min_position_sigma_m =
+      params.Get("min_position_sigma_m", error_model_.min_position_sigma_m);
+  error_model_.facing_sigma_rad = params.Get("facing_sigma_rad", error_model_.facing_sigma_rad);
+  if (!(error_model_.disparity_sigma_px >= 0.0 && error_model_.min_position_sigma_m >= 0.0 &&
+        error_model_.facing_sigma_rad >= 0.0)) {
+    throw stand_in_line::OptionError(private_nh_.getNamespace() +
+                                     ": the error model's sigmas must be >= 0");
+  }
+  params.Finish(kReconfigureParams);
+  detector_ = std::make_unique<PeopleDetector>(options_, MonotonicSeconds);
+
+  people_pub_ = nh_.advertise<stand_in_line::PersonArray>("people", 5);
+  markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("people_markers", 5);
+  diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
+  joints_sub_ = nh_.subscribe("joint_states", 10, &StereoVisionNode::OnJoints, this);
+
+  // The server starts from the YAML's values, so that what it shows is what is in use.
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<stand_in_line::StereoVisionConfig>>(
+      reconfigure_mutex_, private_nh_);
+  stand_in_line::StereoVisionConfig config;
+  config.uniqueness_ratio = options_.stereo.uniqueness_ratio;
+  config.texture_threshold = options_.stereo.texture_threshold;
+  config.min_correlation = options_.stereo.min_correlation;
+  config.max_depth_m = options_.distance_map.max_depth_m;
+  config.max_gap_m = options_.smoothing.max_gap_m;
+  config.tolerance_m = options_.clustering.tolerance_m;
+  config.min_points = options_.clustering.min_points;
+  config.min_top_height_m = options_.landmarks.min_top_height_m;
+  config.max_top_height_m = options_.landmarks.max_top_height_m;
+  config.min_slice_points = options_.landmarks.min_slice_points;
+  {
+    const boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
+    reconfigure_->updateConfig(config);
+  }
+  reconfigure_->setCallback(
+      [this](const stand_in_line::StereoVisionConfig& c, uint32_t /*level*/) { OnReconfigure(c); });
+
+  left_sub_.subscribe(nh_, "left/image_rect", 2);
+  right_sub_.subscribe(nh_, "right/image_rect", 2);
+  left_info_sub_.subscribe(nh_, "left/camera_info", 2);
+  right_info_sub_.subscribe(nh_, "right/camera_info", 2);
+  sync_ = std::make_unique<message_filters::Synchronizer<Policy>>(
+      Policy(static_cast<uint32_t>(queue)), left_sub_, right_sub_, left_info_sub_, right_info_sub_);
+  sync_->registerCallback(&StereoVisionNode::OnPair, this);
+  ROS_INFO("stereo_vision: waiting for %s and %s (+ camera_info), people on %s",
+           left_sub_.getTopic().c_str(), right_sub_.getTopic().c_str(),
+           people_pub_.getTopic().c_str());
+}
+
+void StereoVisionNode::OnJoints(const sensor_msgs::JointState& joints) {
+  for (size_t i = 0; i < joints.name.size() && i < joints.position.size(); ++i) {
+    if (joints.name[i] == pan_joint_) mount_.pan_rad = joints.position[i];
+    if (joints.name[i] == tilt_joint_) mount_.tilt_rad = joints.position[i];
+  }
+}
+
+void StereoVisionNode::OnReconfigure(const stand_in_line::StereoVisionConfig& config) {
+  PerceptionOptions next = options_;
+  next.stereo.uniqueness_ratio = config.uniqueness_ratio;
+  next.stereo.texture_threshold = config.texture_threshold;
+  next.stereo.min_correlation = config.min_correlation;
+  next.distance_map.max_depth_m = config.max_depth_m;
+  next.smoothing.max_gap_m = config.max_gap_m;
+  next.clustering.tolerance_m = config.tolerance_m;
+  next.clustering.min_points = config.min_points;
+  next.landmarks.min_top_height_m = config.min_top_height_m;
+  next.landmarks.max_top_height_m = config.max_top_height_m;
+  next.landmarks.min_slice_points = config.min_slice_points;
+  try {
+    next.Validate();
+    auto detector = std::make_unique<PeopleDetector>(next, MonotonicSeconds);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    options_ = next;
+    detector_ = std::move(detector);
+    ROS_INFO("stereo_vision: detection thresholds updated (min_points %d, tolerance %.3f m)",
+             next.clustering.min_points, next.clustering.tolerance_m);
+  } catch (const std::exception& e) {
+    ROS_ERROR("stereo_vision: reconfiguration refused, keeping the previous thresholds: %s",
+              e.what());
+  }
+}
+
+void StereoVisionNode::OnPair(const sensor_msgs::ImageConstPtr& left,
+                              const sensor_msgs::ImageConstPtr& right,
+                              const sensor_msgs::CameraInfoConstPtr& left_info,
+                              const sensor_msgs::CameraInfoConstPtr& right_info) {
+  const double start = MonotonicSeconds();
+  stand_in_line::perception::DetectionResult result;
+  PersonErrorModel model = error_model_;
+  try {
+    const auto calibration = CalibrationFromRos(*left_info, *right_info);
+    const cv::Mat l = GreyFromRos(*left);
+    const cv::Mat r = GreyFromRos(*right);
+    if (l.cols != calibration.width || l.rows != calibration.height || r.size() != l.size()) {
+      throw std::invalid_argument(
+          "image sizes " + std::to_string(l.cols) + "x" + std::to_string(l.rows) + " (left) and " +
+          std::to_string(r.cols) + "x" + std::to_string(r.rows) +
+          " (right) do not match the camera_info's " + std::to_string(calibration.width) + "x" +
+          std::to_string(calibration.height));
+    }
+    model.fx = calibration.fx;
+    model.baseline = calibration.baseline;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    model.ellipse_a_m = options_.hough.ellipse_a_m;
+    model.ellipse_b_m = options_.hough.ellipse_b_m;
+    model.slice_column_m = options_.landmarks.slice_column_m;
+    result = detector_->Detect(l, r, calibration, mount_);
+  } catch (const std::exception& e) {
+    ROS_ERROR("stereo_vision: dropped the stereo pair of %.3f: %s", left->header.stamp.toSec(),
+              e.what());
+    return;
+  }
+  std_msgs::Header header = left->header;
+  header.frame_id = frame_id_;
+  people_pub_.publish(ToRos(result.people, header, model));
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    markers_pub_.publish(PeopleMarkers(result.people, options_.hough, header));
+  }
+  PublishDiagnostics(result, header.stamp, 1000.0 * (MonotonicSeconds() - start));
+}
+
+void StereoVisionNode::PublishDiagnostics(const stand_in_line::perception::DetectionResult& result,
+                                          const ros::Time& stamp, double total_ms) {
+  diagnostic_msgs::DiagnosticArray array;
+  array.header.stamp = stamp;
+  diagnostic_msgs::DiagnosticStatus status;
+  status.level = diagnostic_msgs::DiagnosticStatus::OK;
+  status.name = ros::this_node::getName() + ": detection";
+  status.hardware_id = "stereo";
+  status.message = std::to_string(result.people.size()) + " people";
+  auto add = [&status](const std::string& key, const std::string& value) {
+    diagnostic_msgs::KeyValue kv;
+    kv.key = key;
+    kv.value = value;
+    status.values.push_back(kv);
+  };
+  for (const auto& [stage, ms] : result.timing) add(stage + "_ms", std::to_string(ms));
+  add("total_ms", std::to_string(total_ms));
+  add("people", std::to_string(result.people.size()));
+  add("clusters", std::to_string(result.clusters));
+  add("num_disparities", std::to_string(result.num_disparities));
+  array.status.push_back(status);
+  diagnostics_pub_.publish(array);
+}
+
+}  // namespace stand_in_line_ros

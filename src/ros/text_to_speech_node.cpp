@@ -1,0 +1,123 @@
+#include "stand_in_line/ros/text_to_speech_node.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+
+#include "stand_in_line/ros/node.h"
+
+namespace stand_in_line_ros {
+
+namespace fs = std::filesystem;
+using stand_in_line::speech::SpeechOptions;
+
+namespace {
+
+// Highest NNN of NNN.wav in `dir`, or 0.
+int HighestNumber(const fs::path& dir) {
+  int highest = 0;
+  const std::regex pattern("([0-9]+)\\.wav");
+  std::smatch match;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (std::regex_match(name, match, pattern)) highest = std::max(highest, std::stoi(match[1]));
+  }
+  return highest;
+}
+
+bool OnPath(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  std::string dirs = path;
+  size_t start = 0;
+  while (start <= dirs.size()) {
+    const size_t end = std::min(dirs.find(':', start), dirs.size());
+    const fs::path candidate = fs::path(dirs.substr(start, end - start)) / program;
+    std::error_code ec;
+    if (fs::exists(candidate, ec)) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+// Single quotes for /bin/sh.
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+bool HavePlaybackDevice() {
+  std::error_code ec;
+  if (!fs::is_directory("/dev/snd", ec)) return false;
+  const std::regex playback("pcmC[0-9]+D[0-9]+p");
+  for (const auto& entry : fs::directory_iterator("/dev/snd", ec)) {
+    if (std::regex_match(entry.path().filename().string(), playback)) return true;
+  }
+  return false;
+}
+
+// The synthesizer is built from ~config first; the body reads the other parameters (and marks
+// ~config read again for Finish).
+TextToSpeechNode::TextToSpeechNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : synthesizer_(LoadOptions<SpeechOptions>(NodeParams(private_nh).ConfigPath())) {
+  NodeParams params(private_nh);
+  params.ConfigPath();
+  output_dir_ = params.Get<std::string>("output_dir", RosHome() + "/speech");
+  const std::string play = params.Get<std::string>("play", "auto");
+  player_ = params.Get<std::string>("player", "aplay -q");
+  params.Finish();
+  if (play == "never") {
+    play_ = false;
+  } else if (play == "always") {
+    play_ = true;
+  } else if (play == "auto") {
+    const std::string program = player_.substr(0, player_.find(' '));
+    play_ = HavePlaybackDevice() && OnPath(program);
+  } else {
+    throw stand_in_line::OptionError(private_nh.resolveName("play") +
+                                     ": must be auto, always or never, got '" + play + "'");
+  }
+  std::error_code ec;
+  fs::create_directories(output_dir_, ec);
+  if (ec || !fs::is_directory(output_dir_)) {
+    throw stand_in_line::OptionError(private_nh.resolveName("output_dir") + ": cannot create '" +
+                                     output_dir_ + "' (" + ec.message() + ")");
+  }
+  next_number_ = HighestNumber(output_dir_) + 1;
+  done_pub_ = nh.advertise<std_msgs::String>("speech/done", 10);
+  file_pub_ = nh.advertise<std_msgs::String>("speech/file", 10);
+  say_sub_ = nh.subscribe("speech/say", 10, &TextToSpeechNode::OnSay, this);
+  ROS_INFO("text_to_speech: voice '%s', WAV files in %s, %s", synthesizer_.options().voice.c_str(),
+           output_dir_.c_str(), play_ ? ("playing with " + player_).c_str() : "not playing");
+}
+
+void TextToSpeechNode::OnSay(const std_msgs::String& msg) {
+  try {
+    const auto wave = synthesizer_.Synthesize(msg.data);
+    char name[32];
+    std::snprintf(name, sizeof(name), "%06d.wav", next_number_++);
+    const std::string path = (fs::path(output_dir_) / name).string();
+    stand_in_line::speech::WriteWav(path, wave);
+    ROS_INFO("text_to_speech: \"%s\" (%.1f s) -> %s", msg.data.c_str(), wave.Seconds(),
+             path.c_str());
+    std_msgs::String file;
+    file.data = path;
+    file_pub_.publish(file);
+    if (play_) {
+      const std::string command = player_ + " " + Quote(path);
+      const int rc = std::system(command.c_str());
+      if (rc != 0) ROS_WARN("text_to_speech: '%s' exited with %d", command.c_str(), rc);
+    }
+  } catch (const std::exception& e) {
+    ROS_ERROR("text_to_speech: cannot speak \"%s\": %s", msg.data.c_str(), e.what());
+  }
+  // Done is published even after a failure, so that a waiting behaviour does not hang; the
+  // error is in the log.
+  done_pub_.publish(msg);
+}
+
+}  // namespace stand_in_line_ros
