@@ -1,0 +1,217 @@
+// Conversions core <-> ROS messages (include/stand_in_line/ros/conversions.h): round trips, the
+// error model, and the image and camera_info mappings. No master needed.
+
+#include "stand_in_line/ros/conversions.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <sensor_msgs/image_encodings.h>
+#include <opencv2/imgproc.hpp>
+
+namespace stand_in_line_ros {
+namespace {
+
+using stand_in_line::perception::DetectedPerson;
+
+DetectedPerson SomePerson() {
+  DetectedPerson p;
+  p.x = 2.5;
+  p.y = -0.4;
+  p.facing = 2.9;
+  p.head_height = 1.72;
+  p.chest_height = 1.31;
+  p.points = 3100;
+  p.ellipse_theta = 1.2;
+  p.head_x = 2.53;
+  p.head_y = -0.41;
+  p.score = 30.0;
+  return p;
+}
+
+PersonErrorModel Model() {
+  PersonErrorModel m;
+  m.fx = 400.0;
+  m.baseline = 0.2;
+  return m;
+}
+
+TEST(PersonConversion, RoundTripKeepsTheDetectorsFields) {
+  const DetectedPerson p = SomePerson();
+  const DetectedPerson back = FromRos(ToRos(p, Model()));
+  EXPECT_DOUBLE_EQ(back.x, p.x);
+  EXPECT_DOUBLE_EQ(back.y, p.y);
+  EXPECT_DOUBLE_EQ(back.facing, p.facing);
+  EXPECT_DOUBLE_EQ(back.head_height, p.head_height);
+  EXPECT_DOUBLE_EQ(back.chest_height, p.chest_height);
+  EXPECT_EQ(back.points, p.points);
+  EXPECT_DOUBLE_EQ(back.ellipse_theta, p.ellipse_theta);
+  EXPECT_DOUBLE_EQ(back.head_x, p.head_x);
+  EXPECT_DOUBLE_EQ(back.head_y, p.head_y);
+}
+
+TEST(PersonConversion, ArrayKeepsHeaderAndOrder) {
+  std_msgs::Header h;
+  h.frame_id = "base_link";
+  h.stamp = ros::Time(12.5);
+  DetectedPerson a = SomePerson();
+  DetectedPerson b = SomePerson();
+  b.x = 4.0;
+  const auto msg = ToRos(std::vector<DetectedPerson>{a, b}, h, Model());
+  EXPECT_EQ(msg.header.frame_id, "base_link");
+  EXPECT_EQ(msg.header.stamp, ros::Time(12.5));
+  const auto back = FromRos(msg);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_DOUBLE_EQ(back[1].x, 4.0);
+}
+
+// Stereo range noise grows with the square of the range: sigma = r^2 sigma_d / (f b), along the
+// bearing; across it the floor applies.
+TEST(PersonConversion, CovarianceFollowsStereoGeometry) {
+  DetectedPerson p = SomePerson();
+  p.x = 4.0;
+  p.y = 0.0;
+  const PersonErrorModel m = Model();
+  const auto cov = DetectionCovariance(p, m);
+  const double along = 16.0 * 0.25 / (400.0 * 0.2);  // 0.05 m at 4 m
+  EXPECT_NEAR(cov[0], std::max(along, m.min_position_sigma_m) * std::max(along, 0.05), 1e-12);
+  EXPECT_NEAR(cov[4], 0.05 * 0.05, 1e-12);
+  EXPECT_NEAR(cov[1], 0.0, 1e-12);
+  EXPECT_NEAR(cov[8], m.facing_sigma_rad * m.facing_sigma_rad, 1e-12);
+  // Farther away and off to the side: larger, and symmetric with a correlation term.
+  p.x = 5.0;
+  p.y = 5.0;
+  const auto far = DetectionCovariance(p, m);
+  EXPECT_GT(far[0], cov[0]);
+  EXPECT_DOUBLE_EQ(far[1], far[3]);
+  EXPECT_GT(far[1], 0.0);
+  // Positive definite 2x2 block.
+  EXPECT_GT(far[0] * far[4] - far[1] * far[3], 0.0);
+}
+
+// Confidence: the score over the slice columns a chest shows. Seen front-on (major axis across
+// the line of sight) a 0.21 m semi-axis shows 42 columns of 1 cm; side-on 24.
+TEST(PersonConversion, ConfidenceIsTheFractionOfTheVisibleRimThatVoted) {
+  DetectedPerson p;
+  p.x = 3.0;
+  p.y = 0.0;
+  p.ellipse_theta = M_PI_2;  // across the line of sight (bearing 0)
+  p.score = 21.0;
+  EXPECT_NEAR(DetectionConfidence(p, Model()), 0.5, 1e-9);
+  p.ellipse_theta = 0.0;  // along the line of sight
+  p.score = 12.0;
+  EXPECT_NEAR(DetectionConfidence(p, Model()), 0.5, 1e-9);
+  p.score = 1000.0;
+  EXPECT_DOUBLE_EQ(DetectionConfidence(p, Model()), 1.0);
+  p.score = 0.0;
+  EXPECT_DOUBLE_EQ(DetectionConfidence(p, Model()), 0.0);
+}
+
+TEST(LineStateConversion, PeopleInLineOrderFromTheHead) {
+  std::vector<DetectedPerson> people(3, SomePerson());
+  people[0].x = 3.0;  // in line, second
+  people[1].x = 9.0;  // not in line
+  people[2].x = 2.0;  // in line, the head
+  stand_in_line::social::LineQuery query;
+  query.service = Eigen::Vector2d(1.0, 0.0);
+  query.direction = 0.0;
+  stand_in_line::social::LineResult result;
+  result.line = {2, 0};
+  result.end = 0;
+  result.not_in_line = {1};
+  result.join = {3.8, 0.0, M_PI};
+  result.direction = 0.1;
+  std_msgs::Header h;
+  h.frame_id = "map";
+  const auto msg = ToRos(people, query, result, h, -1, "look", Model());
+  EXPECT_EQ(msg.header.frame_id, "map");
+  ASSERT_EQ(msg.people.size(), 2u);
+  EXPECT_DOUBLE_EQ(msg.people[0].position.x, 2.0);
+  EXPECT_DOUBLE_EQ(msg.people[1].position.x, 3.0);
+  EXPECT_EQ(msg.end, 1);
+  EXPECT_DOUBLE_EQ(msg.join.x, 3.8);
+  EXPECT_DOUBLE_EQ(msg.join.theta, M_PI);
+  EXPECT_DOUBLE_EQ(msg.service.x, 1.0);
+  EXPECT_DOUBLE_EQ(msg.direction, 0.1);
+  EXPECT_EQ(msg.robot_place, -1);
+  EXPECT_EQ(msg.robot_state, "look");
+  // Nobody in line.
+  result.line.clear();
+  result.end.reset();
+  EXPECT_EQ(ToRos(people, query, result, h, -1, "look", Model()).end, -1);
+  // An index outside the people is refused.
+  result.line = {5};
+  EXPECT_THROW(ToRos(people, query, result, h, -1, "look", Model()), std::out_of_range);
+}
+
+TEST(ImageConversion, MonoRoundTripAndColourToGrey) {
+  cv::Mat grey(4, 6, CV_8UC1);
+  cv::randu(grey, 0, 255);
+  std_msgs::Header h;
+  const auto msg = ToRos(grey, h);
+  EXPECT_EQ(msg.encoding, sensor_msgs::image_encodings::MONO8);
+  const cv::Mat back = GreyFromRos(msg);
+  EXPECT_EQ(cv::norm(back, grey, cv::NORM_INF), 0.0);
+
+  cv::Mat bgr;
+  cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
+  const cv::Mat from_bgr = GreyFromRos(ToRos(bgr, h));
+  EXPECT_LE(cv::norm(from_bgr, grey, cv::NORM_INF), 1.0);
+
+  auto rgb = ToRos(bgr, h);
+  rgb.encoding = sensor_msgs::image_encodings::RGB8;  // grey pixels: same in either order
+  EXPECT_LE(cv::norm(GreyFromRos(rgb), grey, cv::NORM_INF), 1.0);
+}
+
+TEST(ImageConversion, BadEncodingOrSizeThrowsNamingIt) {
+  std_msgs::Header h;
+  auto msg = ToRos(cv::Mat(4, 6, CV_32FC1, cv::Scalar(1.0f)), h);
+  try {
+    GreyFromRos(msg);
+    FAIL() << "32FC1 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("32FC1"), std::string::npos);
+  }
+  msg = ToRos(cv::Mat(4, 6, CV_8UC1, cv::Scalar(1)), h);
+  msg.data.resize(10);  // shorter than step * height
+  EXPECT_THROW(GreyFromRos(msg), std::invalid_argument);
+  msg = ToRos(cv::Mat(4, 6, CV_8UC1, cv::Scalar(1)), h);
+  msg.step = 3;  // less than a row
+  EXPECT_THROW(GreyFromRos(msg), std::invalid_argument);
+}
+
+TEST(CameraInfoConversion, RoundTripAndCalibration) {
+  stand_in_line::perception::StereoCalibration calib;
+  calib.width = 640;
+  calib.height = 480;
+  calib.fx = calib.fy = 400.0;
+  calib.cx = 320.0;
+  calib.cy = 240.0;
+  calib.baseline = 0.2;
+  std_msgs::Header h;
+  h.frame_id = "camera_left";
+  const auto left = ToRos(calib.LeftInfo(), h);
+  const auto right = ToRos(calib.RightInfo(), h);
+  EXPECT_EQ(left.width, 640u);
+  EXPECT_EQ(left.header.frame_id, "camera_left");
+  const auto back = FromRos(left);
+  EXPECT_EQ(back.K, calib.LeftInfo().K);
+  EXPECT_EQ(back.P, calib.LeftInfo().P);
+  EXPECT_EQ(back.R, calib.LeftInfo().R);
+  EXPECT_EQ(back.D, calib.LeftInfo().D);
+  const auto again = CalibrationFromRos(left, right);
+  EXPECT_DOUBLE_EQ(again.baseline, 0.2);
+  EXPECT_DOUBLE_EQ(again.fx, 400.0);
+  EXPECT_EQ(again.width, 640);
+  // A pair that is not rectified side by side is refused.
+  auto rotated = right;
+  rotated.P[3] = 0.0;  // no baseline
+  EXPECT_THROW(CalibrationFromRos(left, rotated), std::runtime_error);
+  // A core record with a wrong-sized matrix is refused.
+  auto bad = calib.LeftInfo();
+  bad.K.pop_back();
+  EXPECT_THROW(ToRos(bad, h), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stand_in_line_ros

@@ -1,0 +1,61 @@
+#pragma once
+
+// Small helpers shared by the gtest nodes of the rostests (test/ros/*.test).
+
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
+
+namespace stand_in_line_ros::testing {
+
+// Spins until `done()` is true or `timeout` [s] of wall time passes; returns done().
+inline bool SpinUntil(const std::function<bool()>& done, double timeout) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+  while (ros::ok() && !done() && ros::WallTime::now() < end) {
+    ros::spinOnce();
+    ros::WallDuration(0.01).sleep();
+  }
+  return done();
+}
+
+// True when `node` (e.g. "/stereo_vision") is registered with the master.
+inline bool NodeAlive(const std::string& node) {
+  std::vector<std::string> nodes;
+  if (!ros::master::getNodes(nodes)) return false;
+  for (const auto& n : nodes) {
+    if (n == node) return true;
+  }
+  return false;
+}
+
+// Records what the nodes log through /rosout.
+class LogRecorder {
+ public:
+  explicit LogRecorder(ros::NodeHandle& nh)
+      : sub_(nh.subscribe("/rosout", 100, &LogRecorder::OnLog, this)) {}
+
+  // Messages of `node` at `level` (rosgraph_msgs::Log::ERROR, ...) that contain `text`.
+  int Count(const std::string& node, uint8_t level, const std::string& text) const {
+    int n = 0;
+    for (const auto& m : logs_) {
+      if (m.name == node && m.level == level && m.msg.find(text) != std::string::npos) ++n;
+    }
+    return n;
+  }
+  // Waits until the publisher of /rosout in `node` is connected.
+  bool WaitConnected(double timeout) {
+    return SpinUntil([this] { return sub_.getNumPublishers() > 0; }, timeout);
+  }
+
+ private:
+  void OnLog(const rosgraph_msgs::Log& log) { logs_.push_back(log); }
+
+  ros::Subscriber sub_;
+  std::vector<rosgraph_msgs::Log> logs_;
+};
+
+}  // namespace stand_in_line_ros::testing
