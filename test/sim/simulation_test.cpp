@@ -133,12 +133,9 @@ TEST(Simulation, InitialLineSettlesAtPersonalSpaceSpacing) {
   }
 }
 
-// ISSUE (Simulation::Simulation, src/sim/simulation.cpp, the warm-up loop): the warm-up serves
-// people. The head is placed at the service pose, so Crowd::Step starts their service in the
-// first warm-up step (t = -warmup_s) and the service clock runs through the warm-up: the head
-// leaves warmup_s (5 s) early, and with a service time shorter than the warm-up they have been
-// served and gone before time 0, so the trial starts with fewer people than the scenario's
-// people_in_line ("at the start", scenario.h). Both checks below fail today.
+// Regression (found by this test): the warm-up used to serve the head, who then left warmup_s
+// early, or before time 0 with a short service; the crowd's attendant is now off during the
+// warm-up (Crowd::SetServing) and the head's service starts at time 0.
 TEST(Simulation, WarmUpDoesNotServeAnybody) {
   {
     const auto sim = Make(Parse(Line(3, "[2, 2]")));

@@ -204,15 +204,9 @@ TEST(Trial, ShortFullTrialPasses) {
   ExpectServedAfterTheOneInLine(r, trial);
 }
 
-// ISSUE (social::LineModel::Find, src/social/line_model.cpp; line_model.at_service_m = 0.05 in
-// config/behavior.yaml): the head of the line is the nearest person near the point of service
-// who, when farther than at_service_m (5 cm) from it, faces it. The served customer stands AT the
-// point facing the counter; detected a few cm past the point (on the counter side, here
-// ~12 cm: 6 cm of odometry heading error at 1.5 m plus the detector's error), their heading to the
-// point is opposite to their facing, so they are not taken as the head. Seed 1: at 17.6 s the
-// robot decides "nobody at the point of service", drives up to the served customer (clearance
-// 0.03 m), later enters with 0 ahead and stops 0.76 m from the point: a failure. With
-// at_service_m 0.3 (the detector's same-person distance) seed 1 succeeds, served after 1.
+// Regression (found by this test): the served customer, detected a few cm past the point of
+// service on the counter side, was not taken as the head (LineModel's facing test applied beyond
+// at_service_m = 5 cm); the robot drove up to them. at_service_m is now 0.3 m.
 TEST(Trial, ServedHeadDetectedPastThePointOfServiceIsStillTheHead) {
   Trial trial(OneInLine(), Config(), 1);
   const TrialResult r = trial.Run();
