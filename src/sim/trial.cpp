@@ -516,7 +516,7 @@ bool Trial::Step() {
   const behavior::StandInLineInput in = Sense();
   std::string state;
   bool in_line = false, done = false, failed = false;
-  std::string reason;
+  std::string reason, why;  // the outcome's reason; what the log says of a new state
   if (script) {
     const ScriptCommand c = script(*this);
     Act(c.goal, c.velocity, std::nullopt, std::nullopt, false);
@@ -533,6 +533,7 @@ bool Trial::Step() {
     done = out.done;
     failed = out.failed;
     reason = out.reason;
+    why = reason;
   } else {
     behavior::CoffeeTaskInput cin;
     cin.sensing = in;
@@ -559,11 +560,11 @@ bool Trial::Step() {
     if (out.line) {
       state += "/" + out.line->state_name;
       service_ = out.line->service;
-      reason = out.line->reason;
     }
     done = out.done;
     failed = out.failed;
     reason = out.reason;
+    why = out.line && cs == behavior::CoffeeState::kStandInLine ? out.line->reason : out.reason;
     if (entered_ && sim_->RobotLine() && cs == behavior::CoffeeState::kNavigateBack) {
       sim_->SetRobotInLine(std::nullopt, 0);  // served: leaves the line, the next one moves up
     }
@@ -581,7 +582,7 @@ bool Trial::Step() {
     }
     state_ = state;
     state_since_ = sim_->Time();
-    Log(state + ": " + reason);
+    Log(state + ": " + why);
   }
 
   sim_->Step();
