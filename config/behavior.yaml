@@ -8,6 +8,7 @@ stand_in_line:
   goal_tolerance_m: 0.10
   goal_tolerance_rad: 0.2
   same_person_m: 0.3
+  flip_rad: 2.0943951023931953   # a re-detection this far off the known facing is a front-back flip
   max_looks: 12
   person_center_offset_m: 0.15
   spacing_deadband_m: 0.10

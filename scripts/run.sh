@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The main job: installs what is needed, builds, and detects the people of the shipped sample
-# (paper Table 1), printing them as JSON and writing the overlay picture build/overlay.png.
+# The main job: installs what is needed, builds, detects the people of the shipped stereo sample
+# (paper Table 1: JSON, and the overlay picture build/overlay.png), then runs one simulated
+# coffee errand (Table 2) on the default scenario, printing its steps and writing
+# build/coffee_run.png. Arguments go to `sil coffee-run` (e.g. --scenario FILE --seed K).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 "${SIL_ROOT}/scripts/deps.sh"
@@ -8,5 +10,7 @@ sil_configure_and_build sil
 sample="${SIL_ROOT}/data/samples/two_people"
 "${SIL_BUILD}/devel/lib/stand_in_line/sil" detect --left "${sample}/left.png" \
   --right "${sample}/right.png" --calib "${sample}" --camera-height 1.4 \
-  --truth "${sample}/truth.json" --overlay "${SIL_BUILD}/overlay.png" "$@"
+  --truth "${sample}/truth.json" --overlay "${SIL_BUILD}/overlay.png"
 echo "overlay written to ${SIL_BUILD}/overlay.png" >&2
+"${SIL_BUILD}/devel/lib/stand_in_line/sil" coffee-run --root "${SIL_ROOT}" \
+  --trace "${SIL_BUILD}/coffee_run.png" "$@"

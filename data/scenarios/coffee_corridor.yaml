@@ -1,4 +1,4 @@
-# A person stands in the corridor on the route (navigation plans around them), one in line.
+# A person stands in the corridor on the route (navigation plans around them), two in line.
 # Table 2: the order is given in the office (robot.start); the robot navigates through the office
 # door, along the corridor and through the foyer doorway to the kiosk (~42 m), stands in line,
 # orders, waits for the cup, thanks, and brings it back to where it was ordered.
@@ -7,8 +7,8 @@ service_points:
   - name: kiosk
     pose: [34.9, 4.5, 0.0]        # the served customer faces the counter (+x)
     line_direction: 3.14159265    # the line extends west
-    people_in_line: 1
-    service_time_s: [15, 30]
+    people_in_line: 2
+    service_time_s: [40, 60]        # pouring a coffee
 bystanders: [[15.0, 13.35, -1.5708]]   # by the corridor's north wall, facing across it
 robot: {start: [4.0, 16.5, -1.5708]}  # the office; the order is given here
 task: coffee

@@ -1,4 +1,4 @@
-# Harsh lighting at the kiosk (low sun: glare, hard shadows), a line of two.
+# Harsh lighting at the kiosk (low sun: glare, hard shadows), a line of three.
 # Table 2: the order is given in the office (robot.start); the robot navigates through the office
 # door, along the corridor and through the foyer doorway to the kiosk (~42 m), stands in line,
 # orders, waits for the cup, thanks, and brings it back to where it was ordered.
@@ -7,8 +7,8 @@ service_points:
   - name: kiosk
     pose: [34.9, 4.5, 0.0]        # the served customer faces the counter (+x)
     line_direction: 3.14159265    # the line extends west
-    people_in_line: 2
-    service_time_s: [15, 30]
+    people_in_line: 3
+    service_time_s: [40, 60]        # pouring a coffee
 lighting: harsh
 robot: {start: [4.0, 16.5, -1.5708]}  # the office; the order is given here
 task: coffee

@@ -8,7 +8,7 @@ service_points:
     pose: [34.9, 4.5, 0.0]        # the served customer faces the counter (+x)
     line_direction: 3.14159265    # the line extends west
     people_in_line: 0
-    service_time_s: [15, 30]
+    service_time_s: [40, 60]        # pouring a coffee
 robot: {start: [4.0, 16.5, -1.5708]}  # the office; the order is given here
 task: coffee
 time_limit_s: 1500

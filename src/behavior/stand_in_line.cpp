@@ -76,6 +76,7 @@ StandInLineOptions StandInLineOptions::Load(OptionReader& reader) {
   reader.Get("goal_tolerance_m", &o.goal_tolerance_m);
   reader.Get("goal_tolerance_rad", &o.goal_tolerance_rad);
   reader.Get("same_person_m", &o.same_person_m);
+  reader.Get("flip_rad", &o.flip_rad);
   reader.Get("max_looks", &o.max_looks);
   reader.Get("person_center_offset_m", &o.person_center_offset_m);
   reader.Get("spacing_deadband_m", &o.spacing_deadband_m);
@@ -105,6 +106,7 @@ void StandInLineOptions::Validate() const {
   RequireInRange(goal_tolerance_m, 0.01, 1.0, kSection, "goal_tolerance_m");
   RequireInRange(goal_tolerance_rad, 0.01, M_PI, kSection, "goal_tolerance_rad");
   RequireInRange(same_person_m, 0.01, 2.0, kSection, "same_person_m");
+  RequireInRange(flip_rad, 0.5, M_PI, kSection, "flip_rad");
   RequireInRange(max_looks, 1, 1000, kSection, "max_looks");
   RequireInRange(person_center_offset_m, 0.0, 1.0, kSection, "person_center_offset_m");
   RequireInRange(spacing_deadband_m, 0.0, 1.0, kSection, "spacing_deadband_m");
@@ -623,7 +625,16 @@ std::vector<perception::DetectedPerson> StandInLine::Merge(
       }
     }
     if (match < known) {
+      // A front-back flip is the detector's typical error on a person seen from behind (the
+      // paper's §5; the back of the head is weakly textured): someone already found standing in
+      // line does not turn round, so a new facing almost opposite to the known one keeps the
+      // known facing (measured in the simulator's coffee run: a flipped second person made the
+      // line end at the head, and the robot drove at them).
+      const double before = merged[match].facing;
       merged[match] = d;
+      if (std::abs(WrapAngle(d.facing - before)) > options_.flip_rad) {
+        merged[match].facing = before;
+      }
     } else {
       merged.push_back(d);
     }

@@ -61,6 +61,10 @@ struct StandInLineOptions {
   // [m] a detection this close to a known person is that person (stereo centres are good to
   // ~10 cm, people sway; the queue spacing is >= 0.56 m).
   double same_person_m = 0.3;
+  // [rad] a re-detected person whose facing differs from the known one by more than this is
+  // taken as a front-back flip of the detector and keeps the known facing (chosen: 120 deg, well
+  // beyond the line model's 45 deg facing tolerance and people's shuffling in line).
+  double flip_rad = 2.0943951023931953;
   // Give up after this many looks down the line (chosen: 12 looks of ~0.73 m = a line of ~9 m).
   int max_looks = 12;
   // [m] body centre of a person behind the nearest range return from their back (chest depth
