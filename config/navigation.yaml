@@ -58,7 +58,7 @@ base_control:
   decel_v: 0.5
   reaction_time_s: 0.2
   robot_radius_m: 0.305         # paper §4
-  clearance_m: 0.05
+  clearance_m: 0.15             # the laser strip sees legs: torso and head overhang them by ~9 cm (measured: contacts at 0.05)
   stop_margin_m: 0.05
   slow_distance_m: 0.4
   approach_v: 0.05
