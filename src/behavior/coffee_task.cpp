@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "stand_in_line/common/format.h"
+
 namespace stand_in_line::behavior {
 namespace {
 constexpr const char* kSection = "coffee_task";
@@ -14,13 +16,7 @@ void RequireFinitePositive(double v, const char* section, const char* key) {
   RequireOption(std::isfinite(v) && v > 0, section, key, "must be finite and > 0", v);
 }
 
-std::string Fmt(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
+std::string Fmt(double v, int digits) { return FormatFixed(v, digits); }
 }  // namespace
 
 CoffeeTimeouts CoffeeTimeouts::Load(OptionReader& reader) {

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "stand_in_line/common/format.h"
+
 namespace stand_in_line::behavior {
 namespace {
 constexpr const char* kSection = "stand_in_line";
@@ -22,13 +24,7 @@ double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return a.x() * b.y() - a.y() * b.x();
 }
 
-std::string Fmt(double v, int digits = 2) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
+std::string Fmt(double v, int digits = 2) { return FormatFixed(v, digits); }
 std::string At(const Eigen::Vector2d& p) { return "(" + Fmt(p.x()) + ", " + Fmt(p.y()) + ")"; }
 
 void RequireFinitePositive(double v, const char* section, const char* key) {

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "stand_in_line/common/format.h"
 #include "stand_in_line/perception/person.h"
 
 namespace stand_in_line::sim {
@@ -29,13 +30,7 @@ bool InLineState(LineState s) {
          s == LineState::kWaitForServer || s == LineState::kGoToServer || s == LineState::kDone;
 }
 
-std::string Fixed(double v, int digits = 1) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
+std::string Fixed(double v, int digits = 1) { return FormatFixed(v, digits); }
 
 }  // namespace
 
@@ -380,6 +375,18 @@ void Trial::Act(const std::optional<social::Pose2>& goal,
   sim_->Command(guarded.velocity.v, guarded.velocity.w);
 }
 
+void Trial::AddStateTime() {
+  if (state_.empty()) return;
+  const double spent = sim_->Time() - state_since_;
+  for (auto& [name, time] : result_.state_times) {
+    if (name == state_) {
+      time += spent;
+      return;
+    }
+  }
+  result_.state_times.emplace_back(state_, spent);
+}
+
 void Trial::Log(const std::string& text) { result_.log.emplace_back(sim_->Time(), text); }
 
 void Trial::End(bool success, const std::string& reason) {
@@ -395,16 +402,7 @@ void Trial::End(bool success, const std::string& reason) {
   const RobotPose t = sim_->TruePose(), o = sim_->Odometry();
   result_.odometry_error_m = std::hypot(t.x - o.x, t.y - o.y);
   result_.localization_error_mean_m = loc_samples_ > 0 ? loc_error_sum_ / loc_samples_ : 0.0;
-  if (!state_.empty()) {
-    bool found = false;
-    for (auto& [name, time] : result_.state_times) {
-      if (name == state_) {
-        time += sim_->Time() - state_since_;
-        found = true;
-      }
-    }
-    if (!found) result_.state_times.emplace_back(state_, sim_->Time() - state_since_);
-  }
+  AddStateTime();
   Record();
 }
 
@@ -570,16 +568,7 @@ bool Trial::Step() {
     }
   }
   if (state != state_) {
-    if (!state_.empty()) {
-      bool found = false;
-      for (auto& [name, time] : result_.state_times) {
-        if (name == state_) {
-          time += sim_->Time() - state_since_;
-          found = true;
-        }
-      }
-      if (!found) result_.state_times.emplace_back(state_, sim_->Time() - state_since_);
-    }
+    AddStateTime();
     state_ = state;
     state_since_ = sim_->Time();
     Log(state + ": " + why);

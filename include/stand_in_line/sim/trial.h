@@ -178,6 +178,7 @@ class Trial {
   void End(bool success, const std::string& reason);
   void Record();
   void Log(const std::string& text);
+  void AddStateTime();  // the time since state_since_ to state_'s total
 
   const TrialConfig* config_;
   Scenario scenario_;
