@@ -399,14 +399,20 @@ Eigen::Isometry3d Simulation::BaseInWorld() const {
   return t;
 }
 
-Simulation::StereoFrame Simulation::RenderStereo() const {
-  StereoFrame frame;
+perception::CameraMount Simulation::LeftCamera(Eigen::Vector2d* offset) const {
   const Eigen::Isometry3d left = robot_->CameraLeft(pan_, tilt_);  // base_link
   const Eigen::Vector3d axis = left.linear().col(0);               // the optical axis
-  frame.camera_offset = left.translation().head<2>();
-  frame.mount.height_m = left.translation().z();
-  frame.mount.pan_rad = std::atan2(axis.y(), axis.x());
-  frame.mount.tilt_rad = -std::asin(std::clamp(axis.z(), -1.0, 1.0));
+  *offset = left.translation().head<2>();
+  perception::CameraMount mount;
+  mount.height_m = left.translation().z();
+  mount.pan_rad = std::atan2(axis.y(), axis.x());
+  mount.tilt_rad = -std::asin(std::clamp(axis.z(), -1.0, 1.0));
+  return mount;
+}
+
+Simulation::StereoFrame Simulation::RenderStereo() const {
+  StereoFrame frame;
+  frame.mount = LeftCamera(&frame.camera_offset);
   frame.calibration = calibration_;
   frame.time = time_;
   Eigen::Isometry3d scene = BaseInWorld();
@@ -429,14 +435,10 @@ cv::Mat Simulation::RenderHolderView() const {
     parts.AddBox({h + Eigen::Vector3d(0, 0, kHolder / 2 + 0.6 * cup),
                   Eigen::Vector3d(cup, cup, 1.2 * cup), 0.0});
   }
-  const Eigen::Isometry3d left = robot_->CameraLeft(pan_, tilt_);
-  const Eigen::Vector3d axis = left.linear().col(0);
-  perception::CameraMount mount;
-  mount.height_m = left.translation().z();
-  mount.pan_rad = std::atan2(axis.y(), axis.x());
-  mount.tilt_rad = -std::asin(std::clamp(axis.z(), -1.0, 1.0));
+  Eigen::Vector2d offset;
+  const perception::CameraMount mount = LeftCamera(&offset);
   Eigen::Isometry3d scene = Eigen::Isometry3d::Identity();
-  scene.translate(Eigen::Vector3d(left.translation().x(), left.translation().y(), 0.0));
+  scene.translate(Eigen::Vector3d(offset.x(), offset.y(), 0.0));
   RenderOptions o = render_options_;
   o.lighting = Lighting::kNormal;  // the holder is under the robot's own head
   StereoRenderer renderer(calibration_, mount, o);

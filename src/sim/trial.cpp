@@ -180,13 +180,7 @@ void Trial::Localize() {
   // was measured to drift 0.5-0.8 m there (against 5-8 cm of dead reckoning over the few metres
   // the line takes), so the estimate is carried on by odometry from where the filter left it,
   // and the filter restarts around that pose when the errand navigates again.
-  bool line_phase = line_.has_value();
-  if (coffee_) {
-    const behavior::CoffeeState cs = coffee_->state();
-    line_phase = cs == behavior::CoffeeState::kStandInLine ||
-                 cs == behavior::CoffeeState::kPlaceOrder ||
-                 cs == behavior::CoffeeState::kWaitForCup || cs == behavior::CoffeeState::kThank;
-  }
+  const bool line_phase = LinePhase();
   if (line_phase && !dead_reckoning_) {
     anchor_ = Estimate();
     anchor_odometry_ = o;
@@ -281,8 +275,21 @@ behavior::StandInLineInput Trial::Sense() {
   in.robot = Estimate();
   in.ranges = sim_->Ranges();
   in.answer = sim_->TakeAnswer();
-  if (!script) Perceive(&in);
+  // The stereo module serves the stand-in-line behaviour (paper Figure 12): it runs while that
+  // behaviour (or the wait for the cup) is active, not during the errand's navigation legs.
+  if (script || !LinePhase()) {
+    next_perception_ = sim_->Time();  // the first frame comes as soon as it is needed
+  } else {
+    Perceive(&in);
+  }
   return in;
+}
+
+bool Trial::LinePhase() const {
+  if (!coffee_) return true;
+  const behavior::CoffeeState cs = coffee_->state();
+  return cs == behavior::CoffeeState::kStandInLine || cs == behavior::CoffeeState::kPlaceOrder ||
+         cs == behavior::CoffeeState::kWaitForCup || cs == behavior::CoffeeState::kThank;
 }
 
 bool Trial::DriveTo(const social::Pose2& goal, double* v, double* w) const {
@@ -347,7 +354,7 @@ bool Trial::Navigate(const social::Pose2& goal, double* v, double* w) {
 void Trial::Act(const std::optional<social::Pose2>& goal,
                 const std::optional<behavior::Velocity>& velocity,
                 const std::optional<behavior::PanTilt>& pan_tilt,
-                const std::optional<std::string>& speech, bool /*in_line_state*/) {
+                const std::optional<std::string>& speech) {
   if (speech) {
     Log("says \"" + *speech + "\"");
     sim_->Say(*speech);
@@ -462,8 +469,8 @@ void Trial::Judge(bool in_line_state) {
   if (entered_ && s.RobotLine()) {
     result_.served_before = result_.place_at_entry - s.RobotPlace();
     // Spacing, sampled once a second while robot and the person ahead stand still.
-    if (s.Time() >= last_served_check_ + 1.0) {
-      last_served_check_ = s.Time();
+    if (s.Time() >= last_spacing_sample_ + 1.0) {
+      last_spacing_sample_ = s.Time();
       const Crowd& crowd = s.crowd(*s.RobotLine());
       const std::vector<int> order = crowd.LineOrder();
       const int place = s.RobotPlace();
@@ -517,14 +524,14 @@ bool Trial::Step() {
   std::string reason, why;  // the outcome's reason; what the log says of a new state
   if (script) {
     const ScriptCommand c = script(*this);
-    Act(c.goal, c.velocity, std::nullopt, std::nullopt, false);
+    Act(c.goal, c.velocity, std::nullopt, std::nullopt);
     state = c.state;
     service_ = c.service;
     in_line = c.in_line;
     done = c.done;
   } else if (line_) {
     const behavior::StandInLineOutput out = line_->Step(in);
-    Act(out.goal, out.velocity, out.pan_tilt, out.speech, false);
+    Act(out.goal, out.velocity, out.pan_tilt, out.speech);
     state = out.state_name;
     service_ = out.service;
     in_line = InLineState(out.state);
@@ -548,7 +555,7 @@ bool Trial::Step() {
     const behavior::CoffeeTaskOutput out = coffee_->Step(cin);
     use_navigator_ = out.state == behavior::CoffeeState::kNavigateToCounter ||
                      out.state == behavior::CoffeeState::kNavigateBack;
-    Act(out.goal, out.velocity, out.pan_tilt, out.speech, false);
+    Act(out.goal, out.velocity, out.pan_tilt, out.speech);
     state = out.state_name;
     const behavior::CoffeeState cs = out.state;
     in_line =
@@ -575,7 +582,7 @@ bool Trial::Step() {
   }
 
   sim_->Step();
-  Judge(in_line && !done ? true : in_line);
+  Judge(in_line);
   if (ended_) return false;
   if (on_step) on_step(*this);
   Record();

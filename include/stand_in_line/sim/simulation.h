@@ -169,6 +169,9 @@ class Simulation {
   void SyncWorld();
   void Sense();
   Eigen::Isometry3d BaseInWorld() const;
+  // The left camera at the head's pan and tilt (URDF) as the detector's mount, and where the
+  // floor point under it lies in base_link.
+  perception::CameraMount LeftCamera(Eigen::Vector2d* offset) const;
 
   Scenario scenario_;
   const RobotModel* robot_;

@@ -168,7 +168,10 @@ class Trial {
   void Act(const std::optional<social::Pose2>& goal,
            const std::optional<behavior::Velocity>& velocity,
            const std::optional<behavior::PanTilt>& pan_tilt,
-           const std::optional<std::string>& speech, bool in_line_state);
+           const std::optional<std::string>& speech);
+  // The robot is at the line (the line task, or the errand from standing in line to thanking):
+  // perception runs and the pose is dead-reckoned.
+  bool LinePhase() const;
   bool DriveTo(const social::Pose2& goal, double* v, double* w) const;
   // Navigation to a far goal (the coffee errand's legs): plan, follow, re-plan when blocked.
   bool Navigate(const social::Pose2& goal, double* v, double* w);
@@ -203,19 +206,17 @@ class Trial {
   bool ended_ = false;
 
   double next_perception_ = 0;
-  std::optional<social::Pose2> goal_;
   bool arrived_ = false;
   bool entered_ = false;
   int service_ = 0;  // the service point (line) the behaviour chose
   std::string state_;
   double state_since_ = 0;
-  double last_served_check_ = 0;
+  double last_spacing_sample_ = 0;  // [s]
   double spacing_sum_ = 0;
   int spacing_samples_ = 0;
   bool in_contact_ = false;
   RobotPose last_pose_;
   bool order_given_ = false;
-  cv::Mat holder_view_;
 
   double trace_every_ = 0;
   double next_trace_ = 0;
