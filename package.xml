@@ -36,10 +36,14 @@
   <depend>move_base_msgs</depend>
   <depend>message_filters</depend>
   <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>rosbag</depend>
   <depend>cv_bridge</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>libespeak-ng-dev</depend>
   <exec_depend>ros_base</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
@@ -48,4 +52,6 @@
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>catkin_lint</test_depend>
+  <test_depend>xvfb</test_depend>
+  <test_depend>imagemagick</test_depend>
 </package>
