@@ -64,4 +64,17 @@ std::vector<DetectedPerson> PeopleFromJson(const nlohmann::json& array) {
   return people;
 }
 
+DetectedPerson Transformed(const DetectedPerson& person, double x, double y, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  DetectedPerson p = person;
+  p.x = x + c * person.x - s * person.y;
+  p.y = y + s * person.x + c * person.y;
+  p.head_x = x + c * person.head_x - s * person.head_y;
+  p.head_y = y + s * person.head_x + c * person.head_y;
+  p.facing = WrapAngle(person.facing + yaw);
+  // yaw > -2 pi keeps the sum positive ([0, pi) for a yaw in (-pi, pi]).
+  p.ellipse_theta = std::fmod(person.ellipse_theta + yaw + 2 * M_PI, M_PI);
+  return p;
+}
+
 }  // namespace stand_in_line::perception

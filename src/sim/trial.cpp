@@ -1,3 +1,5 @@
+#include <cstdio>
+#include <cstdlib>
 #include "stand_in_line/sim/trial.h"
 
 #include <algorithm>
@@ -24,11 +26,6 @@ constexpr double kJoinedWithin = 0.3;
 constexpr double kDeliveredWithin = 1.0;
 // [m] a contact: the base's rim within Base::kContactMargin (+1 mm for ray round-off).
 constexpr double kContact = Base::kContactMargin + 1e-3;
-
-bool InLineState(LineState s) {
-  return s == LineState::kInLine || s == LineState::kAskInLine || s == LineState::kPass ||
-         s == LineState::kWaitForServer || s == LineState::kGoToServer || s == LineState::kDone;
-}
 
 std::string Fixed(double v, int digits = 1) { return FormatFixed(v, digits); }
 
@@ -61,6 +58,38 @@ void RobotLoopOptions::Validate() const {
   }
   RequireNonNegative(initial_spread_m, kSection, "initial_spread_m");
   RequireNonNegative(initial_spread_rad, kSection, "initial_spread_rad");
+}
+
+bool InLineState(LineState s) {
+  return s == LineState::kInLine || s == LineState::kAskInLine || s == LineState::kPass ||
+         s == LineState::kWaitForServer || s == LineState::kGoToServer || s == LineState::kDone;
+}
+
+bool AtLine(behavior::CoffeeState cs) {
+  return cs == behavior::CoffeeState::kStandInLine || cs == behavior::CoffeeState::kPlaceOrder ||
+         cs == behavior::CoffeeState::kWaitForCup || cs == behavior::CoffeeState::kThank;
+}
+
+navigation::GoToGoalOptions GoToGoalOptionsOf(const RobotLoopOptions& loop) {
+  navigation::GoToGoalOptions o;
+  o.turn_in_place_rad = loop.turn_in_place_rad;
+  o.heading_gain = loop.heading_gain;
+  o.distance_gain = loop.distance_gain;
+  return o;
+}
+
+behavior::StandInLineTask TaskOf(const Scenario& scenario) {
+  behavior::StandInLineTask task;
+  for (int i = 0; i < static_cast<int>(scenario.service_points.size()); ++i) {
+    const ServicePointSpec& sp = scenario.service_points[i];
+    behavior::ServicePoint p;
+    p.point = Eigen::Vector2d(sp.pose.x, sp.pose.y);
+    p.direction = sp.line_direction;
+    p.side = ApproachSide(scenario, i);
+    p.mean_service_s = 0.5 * (sp.service_time_min_s + sp.service_time_max_s);
+    task.services.push_back(p);
+  }
+  return task;
 }
 
 std::string FindPackageRoot(const std::string& start) {
@@ -142,16 +171,7 @@ Trial::Trial(const Scenario& scenario, const TrialConfig& config, std::uint64_t 
   if (!config.robot) throw std::invalid_argument("Trial: the config has no robot model");
   sim_ = std::make_unique<Simulation>(scenario_, *config.robot, config.simulation, config.crowd,
                                       config.base, config.space, seed);
-  behavior::StandInLineTask task;
-  for (int i = 0; i < static_cast<int>(scenario_.service_points.size()); ++i) {
-    const ServicePointSpec& sp = scenario_.service_points[i];
-    behavior::ServicePoint p;
-    p.point = Eigen::Vector2d(sp.pose.x, sp.pose.y);
-    p.direction = sp.line_direction;
-    p.side = ApproachSide(scenario_, i);
-    p.mean_service_s = 0.5 * (sp.service_time_min_s + sp.service_time_max_s);
-    task.services.push_back(p);
-  }
+  const behavior::StandInLineTask task = TaskOf(scenario_);
   behavior::StandInLine line(config.line, social::LineModel(config.space, config.line_model), task);
   if (scenario_.task == Task::kCoffee) {
     coffee_.emplace(config.coffee, std::move(line));
@@ -202,6 +222,7 @@ void Trial::Localize() {
   const social::Pose2 e = Estimate();
   const RobotPose t = sim_->TruePose();
   const double err = std::hypot(e.x - t.x, e.y - t.y);
+  if (getenv("SIL_DEBUG2") && static_cast<int>(sim_->Time() * 10) % 20 == 0) fprintf(stderr, "LOC t=%.1f est=(%.2f,%.2f,%.3f) true=(%.2f,%.2f,%.3f) odo=(%.2f,%.2f,%.3f)\n", sim_->Time(), e.x, e.y, e.yaw, t.x, t.y, t.yaw, o.x, o.y, o.yaw);
   loc_error_sum_ += err;
   ++loc_samples_;
   result_.localization_error_max_m = std::max(result_.localization_error_max_m, err);
@@ -232,23 +253,14 @@ void Trial::Perceive(behavior::StandInLineInput* in) {
   const perception::DetectionResult det =
       detector_.Detect(frame.images.left, frame.images.right, frame.calibration, frame.mount);
   const social::Pose2 pose = Estimate();  // the robot's own estimate of where it stands
+  // The detector's frame: the floor under the left camera, axes along base_link.
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  const auto to_map = [&](double x, double y) {
-    const double bx = x + frame.camera_offset.x(), by = y + frame.camera_offset.y();
-    return Eigen::Vector2d(pose.x + c * bx - s * by, pose.y + s * bx + c * by);
-  };
+  const double ox = frame.camera_offset.x(), oy = frame.camera_offset.y();
   in->people.clear();
-  for (perception::DetectedPerson p : det.people) {
+  for (const perception::DetectedPerson& p : det.people) {
     if (std::hypot(p.x, p.y) > config_->robot_loop.max_detection_range_m) continue;
-    const Eigen::Vector2d m = to_map(p.x, p.y);
-    const Eigen::Vector2d h = to_map(p.head_x, p.head_y);
-    p.x = m.x();
-    p.y = m.y();
-    p.head_x = h.x();
-    p.head_y = h.y();
-    p.facing = WrapAngle(p.facing + pose.yaw);
-    p.ellipse_theta = std::fmod(p.ellipse_theta + pose.yaw + 2 * M_PI, M_PI);
-    in->people.push_back(p);
+    in->people.push_back(
+        perception::Transformed(p, pose.x + c * ox - s * oy, pose.y + s * ox + c * oy, pose.yaw));
   }
   in->fresh_detection = true;
   in->detection_time = frame.time;
@@ -285,41 +297,15 @@ behavior::StandInLineInput Trial::Sense() {
   return in;
 }
 
-bool Trial::LinePhase() const {
-  if (!coffee_) return true;
-  const behavior::CoffeeState cs = coffee_->state();
-  return cs == behavior::CoffeeState::kStandInLine || cs == behavior::CoffeeState::kPlaceOrder ||
-         cs == behavior::CoffeeState::kWaitForCup || cs == behavior::CoffeeState::kThank;
-}
+bool Trial::LinePhase() const { return !coffee_ || AtLine(coffee_->state()); }
 
 bool Trial::DriveTo(const social::Pose2& goal, double* v, double* w) const {
-  const RobotLoopOptions& o = config_->robot_loop;
-  const social::Pose2 p = Estimate();
-  const double dx = goal.x - p.x, dy = goal.y - p.y;
-  const double d = std::hypot(dx, dy);
-  // Tighter than the behaviour's goal tolerances (10 cm, 0.2 rad), so that it sees arrival.
-  constexpr double kAt = 0.07, kAligned = 0.08;
-  // [m] a goal closer than this behind the robot is reached backing up, not by turning round.
-  constexpr double kBackUp = 0.4;
-  *v = 0;
-  *w = 0;
-  if (d > kAt) {
-    double e = WrapAngle(std::atan2(dy, dx) - p.yaw);
-    double sign = 1.0;
-    if (d < kBackUp && std::abs(e) > M_PI / 2) {
-      e = WrapAngle(e + M_PI);
-      sign = -1.0;
-    }
-    *w = o.heading_gain * e;
-    if (std::abs(e) <= o.turn_in_place_rad) *v = sign * o.distance_gain * d;
-    return false;
-  }
-  const double e = WrapAngle(goal.yaw - p.yaw);
-  if (std::abs(e) > kAligned) {
-    *w = o.heading_gain * e;
-    return false;
-  }
-  return true;
+  navigation::Velocity2 command;
+  const bool at =
+      navigation::GoToGoal(GoToGoalOptionsOf(config_->robot_loop), Estimate(), goal, &command);
+  *v = command.v;
+  *w = command.w;
+  return at;
 }
 
 bool Trial::Navigate(const social::Pose2& goal, double* v, double* w) {

@@ -37,4 +37,9 @@ std::vector<DetectedPerson> PeopleFromJson(const nlohmann::json& array);
 // Wraps an angle into (-pi, pi].
 double WrapAngle(double angle);
 
+// `person` (body centre, head, facing and chest axis in frame B) expressed in frame A, where B's
+// origin is at (x, y) [m] in A and its x axis at `yaw` [rad] (a planar rigid transform; heights
+// unchanged).
+DetectedPerson Transformed(const DetectedPerson& person, double x, double y, double yaw);
+
 }  // namespace stand_in_line::perception

@@ -28,6 +28,7 @@
 #include "stand_in_line/behavior/stand_in_line.h"
 #include "stand_in_line/common/options.h"
 #include "stand_in_line/navigation/base_control.h"
+#include "stand_in_line/navigation/go_to_goal.h"
 #include "stand_in_line/navigation/navigator.h"
 #include "stand_in_line/navigation/particle_filter.h"
 #include "stand_in_line/perception/people_detector.h"
@@ -41,8 +42,8 @@ struct RobotLoopOptions {
   double perception_period_s = 0.8;
   // [m] a detection farther than this from the camera is dropped (paper §5: ~4 m range).
   double max_detection_range_m = 4.5;
-  // Go-to-goal driving until the navigation module (issue 5) takes over: turn in place when the
-  // heading error exceeds this [rad], else drive with a proportional turn.
+  // Go-to-goal driving of the line behaviour's short goals (navigation/go_to_goal.h): turn in
+  // place when the heading error exceeds this [rad], else drive with a proportional turn.
   double turn_in_place_rad = 0.35;
   double heading_gain = 1.5;   // [1/s]
   double distance_gain = 0.8;  // [1/s]
@@ -79,6 +80,20 @@ struct TrialConfig {
   // Throws OptionError (or std::runtime_error for the URDF) naming the file and the key.
   static TrialConfig Load(const std::string& package_root);
 };
+
+// The behaviour stands in line (the judge's entry; the robot's place counts): in line, asking,
+// passing, waiting for or going to a server, done.
+bool InLineState(behavior::LineState state);
+// The errand is at the line (standing in line, ordering, waiting for the cup, thanking): the
+// robot perceives people and dead-reckons (the laser sees legs, not the map).
+bool AtLine(behavior::CoffeeState state);
+
+// The go-to-goal driving of the robot loop's options (the gains of config/sim.yaml's robot).
+navigation::GoToGoalOptions GoToGoalOptionsOf(const RobotLoopOptions& loop);
+
+// The stand-in-line task of a scenario: one ServicePoint per service point, viewed from the side
+// of its line the robot starts on (ApproachSide), with the mean of its service times.
+behavior::StandInLineTask TaskOf(const Scenario& scenario);
 
 // The package root: the nearest folder at or above `start` holding package.xml (empty if none).
 std::string FindPackageRoot(const std::string& start);
