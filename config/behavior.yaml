@@ -15,6 +15,9 @@ stand_in_line:
   follow_gain: 0.8
   turn_gain: 1.0
   waypoint_reached_m: 0.3
+  laser_follow_m: 0.5            # steer by the laser's person ahead while this near the route,
+  laser_follow_drift_rad: 0.3    # ... plus their range times tan(this)
+  route_lookahead_m: 0.8
   counter_stop_distance_m: 0.55
   head_reached_m: 0.3
   still_time_s: 30              # ask "are you in line?" after this long without movement (§5)

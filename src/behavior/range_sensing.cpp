@@ -13,6 +13,7 @@ constexpr const char* kSection = "stand_in_line.front";
 struct LineFit {
   double residual = 0;
   double extent = 0;
+  Eigen::Vector2d foot = Eigen::Vector2d::Zero();  // the line's point nearest the origin
 };
 
 // Total least squares: the fitted line runs along the principal axis of the points.
@@ -33,7 +34,7 @@ LineFit FitLine(const std::vector<Eigen::Vector2d>& points) {
     lo = std::min(lo, t);
     hi = std::max(hi, t);
   }
-  return {std::sqrt(std::max(0.0, eig.eigenvalues()(0))), hi - lo};
+  return {std::sqrt(std::max(0.0, eig.eigenvalues()(0))), hi - lo, mean - mean.dot(axis) * axis};
 }
 }  // namespace
 
@@ -91,13 +92,22 @@ FrontObservation ObserveFront(const RangeReadings& readings, const FrontOptions&
   out.objects = static_cast<int>(objects.size());
 
   const std::vector<Eigen::Vector2d>* nearest = nullptr;
+  Eigen::Vector2d nearest_point = Eigen::Vector2d::Zero();
   for (const auto& object : objects) {
     for (const auto& p : object) {
       if (p.norm() < out.range) {
         out.range = p.norm();
         nearest = &object;
+        nearest_point = p;
       }
     }
+  }
+  if (nearest != nullptr) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();  // includes the nearest return itself
+    for (const auto& [bearing, p] : scan) {
+      if ((p - nearest_point).norm() <= kBodyWidthM) sum += p;
+    }
+    out.bearing = std::atan2(sum.y(), sum.x());
   }
   for (const auto& s : readings.sonar) {
     if (!std::isfinite(s.range) || !std::isfinite(s.bearing)) continue;
@@ -115,6 +125,8 @@ FrontObservation ObserveFront(const RangeReadings& readings, const FrontOptions&
     if (fit.residual <= options.counter_max_residual_m &&
         fit.extent >= options.counter_min_extent_m) {
       out.kind = FrontKind::kCounter;
+      // Facing a flat counter squarely: along its normal, wherever on it the robot looks.
+      if (fit.foot.norm() > 1e-6) out.bearing = std::atan2(fit.foot.y(), fit.foot.x());
     }
   }
   return out;

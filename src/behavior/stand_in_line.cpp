@@ -79,6 +79,9 @@ StandInLineOptions StandInLineOptions::Load(OptionReader& reader) {
   reader.Get("follow_gain", &o.follow_gain);
   reader.Get("turn_gain", &o.turn_gain);
   reader.Get("waypoint_reached_m", &o.waypoint_reached_m);
+  reader.Get("laser_follow_m", &o.laser_follow_m);
+  reader.Get("laser_follow_drift_rad", &o.laser_follow_drift_rad);
+  reader.Get("route_lookahead_m", &o.route_lookahead_m);
   reader.Get("counter_stop_distance_m", &o.counter_stop_distance_m);
   reader.Get("head_reached_m", &o.head_reached_m);
   reader.Get("still_time_s", &o.still_time_s);
@@ -109,6 +112,9 @@ void StandInLineOptions::Validate() const {
   RequireInRange(follow_gain, 0.01, 100.0, kSection, "follow_gain");
   RequireInRange(turn_gain, 0.01, 100.0, kSection, "turn_gain");
   RequireInRange(waypoint_reached_m, 0.01, 2.0, kSection, "waypoint_reached_m");
+  RequireInRange(laser_follow_m, 0.0, 5.0, kSection, "laser_follow_m");
+  RequireInRange(laser_follow_drift_rad, 0.0, 1.2, kSection, "laser_follow_drift_rad");
+  RequireInRange(route_lookahead_m, 0.0, 5.0, kSection, "route_lookahead_m");
   RequireInRange(counter_stop_distance_m, 0.05, 3.0, kSection, "counter_stop_distance_m");
   RequireInRange(head_reached_m, 0.01, 2.0, kSection, "head_reached_m");
   RequireFinitePositive(still_time_s, kSection, "still_time_s");
@@ -378,9 +384,14 @@ void StandInLine::EnterLine(const StandInLineInput& in, StandInLineOutput* out) 
 
 void StandInLine::InLine(const StandInLineInput& in, StandInLineOutput* out) {
   out->pan_tilt = PanTilt{};
-  // Route points the robot reaches were left by the people who moved up.
-  while (route_.size() > 1 &&
-         (Xy(route_.back()) - Xy(in.robot)).norm() < options_.waypoint_reached_m) {
+  // Route points the robot reaches were left by the people who moved up. Steering by the laser,
+  // the robot may pass one wider than waypoint_reached_m (its pose drifts, the people do not):
+  // a point is passed too once the robot is nearer the next one than the point itself is.
+  while (route_.size() > 1) {
+    const Eigen::Vector2d back = Xy(route_.back()), next = Xy(route_[route_.size() - 2]);
+    const double to_back = (back - Xy(in.robot)).norm();
+    const bool passed = (next - Xy(in.robot)).norm() < (next - back).norm() - 0.05;
+    if (to_back >= options_.waypoint_reached_m && !passed) break;
     route_.pop_back();
     if (!line_.empty()) line_.pop_back();
   }
@@ -401,8 +412,22 @@ void StandInLine::InLine(const StandInLineInput& in, StandInLineOutput* out) {
   if (MaybeAsk(in, out)) return;
   double v = FollowSpeed(front, in.robot);
   // Turn towards the route before moving up along it (a sharp bend, or after a pass).
-  if (v > 0 && std::abs(HeadingError(in.robot)) > 0.6) v = 0;
-  out->velocity = Velocity{v, FollowTurn(in.robot)};
+  if (front.kind == FrontKind::kPerson && front.bearing) {
+    const double centre = front.range + options_.person_center_offset_m;
+    const double at = in.robot.yaw + *front.bearing;
+    const Eigen::Vector2d seen =
+        Xy(in.robot) + centre * Eigen::Vector2d(std::cos(at), std::sin(at));
+    followed_laser_ = RouteDistance(seen) <=
+                      options_.laser_follow_m + centre * std::tan(options_.laser_follow_drift_rad);
+  }
+  if (v > 0 && std::abs(HeadingError(in.robot, &front)) > 0.6) v = 0;
+  out->velocity = Velocity{v, FollowTurn(in.robot, &front)};
+  fprintf(stderr,
+          "DBG t=%.1f kind=%d range=%.2f bearing=%.2f route=%zu back=(%.2f,%.2f) "
+          "robot=(%.2f,%.2f,%.2f) herr=%.2f v=%.2f\n",
+          in.time, int(front.kind), front.range, front.bearing ? *front.bearing : 9.0,
+          route_.size(), route_.back().x, route_.back().y, in.robot.x, in.robot.y, in.robot.yaw,
+          HeadingError(in.robot, &front), v);
 }
 
 void StandInLine::AskInLine(const StandInLineInput& in, StandInLineOutput* out) {
@@ -420,6 +445,7 @@ void StandInLine::AskInLine(const StandInLineInput& in, StandInLineOutput* out) 
   // Pass them: stand behind the one ahead of them (or at the head).
   const size_t k = ask_index_ - 1;
   const Pose2 passed = route_[ask_index_];
+  followed_laser_ = false;  // the route bends round the one passed: follow it until someone is seen
   route_.erase(route_.begin() + static_cast<std::ptrdiff_t>(ask_index_));
   line_.erase(line_.begin() + static_cast<std::ptrdiff_t>(ask_index_ - 1));
   if (k == 0) {
@@ -474,6 +500,7 @@ void StandInLine::StartInLine(double time, const std::string& why) {
                 {service().point.x(), service().point.y(), WrapAngle(service().direction + M_PI)});
   for (const auto& p : line_) route_.push_back(social::ToPose(p));
   backing_up_ = false;
+  followed_laser_ = false;
   front_.reset();
   if (!line_.empty()) front_ = social::ToPose(line_.back());
   if (front_) still_at_ = *front_;
@@ -561,16 +588,67 @@ double StandInLine::FollowSpeed(const FrontObservation& front, const Pose2& robo
   return 0;
 }
 
-double StandInLine::HeadingError(const Pose2& robot) const {
-  // Towards the next point of the route (the curve of the line); at the head, face the service.
-  const Eigen::Vector2d to = Xy(route_.back()) - Xy(robot);
-  const double heading =
-      to.norm() > options_.waypoint_reached_m ? std::atan2(to.y(), to.x()) : route_.front().yaw;
+bool StandInLine::RestIsStraight() const {
+  // [m] chosen: a person stands ~0.2 m off the axis without anyone calling the line bent.
+  constexpr double kStraightM = 0.2;
+  const Eigen::Vector2d head = Xy(route_.front()), end = Xy(route_.back());
+  const Eigen::Vector2d axis = end - head;
+  if (axis.norm() < 1e-6) return true;
+  for (const auto& p : route_) {
+    if (std::abs(Cross(axis.normalized(), Xy(p) - head)) > kStraightM) return false;
+  }
+  return true;
+}
+
+double StandInLine::RouteDistance(const Eigen::Vector2d& point) const {
+  double best = (point - Xy(route_.back())).norm();
+  for (size_t k = 1; k < route_.size(); ++k) {
+    const Eigen::Vector2d a = Xy(route_[k - 1]), b = Xy(route_[k]);
+    const Eigen::Vector2d ab = b - a;
+    const double t =
+        ab.squaredNorm() > 0 ? std::clamp((point - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (point - (a + t * ab)).norm());
+  }
+  return best;
+}
+
+double StandInLine::HeadingError(const Pose2& robot, const FrontObservation* front) const {
+  // What the laser measures now beats the map-frame route, which the dead-reckoned pose drifts
+  // away from (0.6 m and 0.29 rad measured at the head of a 6-person line): face a counter
+  // squarely, and steer towards the person ahead when they stand on the route.
+  if (front != nullptr && front->kind == FrontKind::kCounter && front->bearing) {
+    return WrapAngle(*front->bearing);
+  }
+  if (front != nullptr && front->kind == FrontKind::kPerson && front->bearing) {
+    const double centre = front->range + options_.person_center_offset_m;
+    const double at = robot.yaw + *front->bearing;
+    const Eigen::Vector2d seen = Xy(robot) + centre * Eigen::Vector2d(std::cos(at), std::sin(at));
+    const double near =
+        options_.laser_follow_m + centre * std::tan(options_.laser_follow_drift_rad);
+    if (RouteDistance(seen) <= near) return WrapAngle(*front->bearing);
+  }
+  // Nobody to follow after following someone along a straight rest of the line (the person
+  // ahead was served, or moved on out of range): the robot stands on the line's axis, facing
+  // along it, so it keeps its heading rather than trust the drifted pose with the route.
+  if (front != nullptr && followed_laser_ && RestIsStraight()) return 0;
+  // Towards the first route point (from the robot's end) at least route_lookahead_m away, the
+  // point of service if none is; at the head, face the service.
+  size_t target = 0;
+  for (size_t k = route_.size(); k-- > 0;) {
+    if ((Xy(route_[k]) - Xy(robot)).norm() >= options_.route_lookahead_m) {
+      target = k;
+      break;
+    }
+  }
+  const Eigen::Vector2d to = Xy(route_[target]) - Xy(robot);
+  const double heading = target > 0 || to.norm() > options_.waypoint_reached_m
+                             ? std::atan2(to.y(), to.x())
+                             : route_.front().yaw;
   return WrapAngle(heading - robot.yaw);
 }
 
-double StandInLine::FollowTurn(const Pose2& robot) const {
-  const double error = HeadingError(robot);
+double StandInLine::FollowTurn(const Pose2& robot, const FrontObservation* front) const {
+  const double error = HeadingError(robot, front);
   if (std::abs(error) < 0.05) return 0;
   return std::clamp(options_.turn_gain * error, -options_.max_turn_rate_radps,
                     options_.max_turn_rate_radps);

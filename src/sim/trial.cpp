@@ -1,5 +1,3 @@
-#include <cstdio>
-#include <cstdlib>
 #include "stand_in_line/sim/trial.h"
 
 #include <algorithm>
@@ -222,7 +220,6 @@ void Trial::Localize() {
   const social::Pose2 e = Estimate();
   const RobotPose t = sim_->TruePose();
   const double err = std::hypot(e.x - t.x, e.y - t.y);
-  if (getenv("SIL_DEBUG2") && static_cast<int>(sim_->Time() * 10) % 20 == 0) fprintf(stderr, "LOC t=%.1f est=(%.2f,%.2f,%.3f) true=(%.2f,%.2f,%.3f) odo=(%.2f,%.2f,%.3f)\n", sim_->Time(), e.x, e.y, e.yaw, t.x, t.y, t.yaw, o.x, o.y, o.yaw);
   loc_error_sum_ += err;
   ++loc_samples_;
   result_.localization_error_max_m = std::max(result_.localization_error_max_m, err);

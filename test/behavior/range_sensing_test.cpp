@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+
+#include <Eigen/Geometry>
 
 namespace stand_in_line::behavior {
 namespace {
@@ -90,6 +93,37 @@ TEST(ObserveFront, SonarAloneIsAPersonAndNothingInRangeIsNothing) {
   r.sonar = {{0.0, 5.0}};
   EXPECT_EQ(ObserveFront(r, o).kind, FrontKind::kNothing);
   EXPECT_EQ(ObserveFront(Wall(3.0), o).kind, FrontKind::kNothing);  // beyond max_range_m
+}
+
+// Laser returns rotated by `angle` about the base_link origin.
+RangeReadings Rotated(RangeReadings r, double angle) {
+  const Eigen::Rotation2Dd rot(angle);
+  for (auto& p : r.laser) p = rot * p;
+  return r;
+}
+
+TEST(ObserveFront, BearingIsTheMiddleOfBothLegsAndTheCounterNormal) {
+  const FrontOptions o;
+  // A person 0.8 m ahead, 4.6 deg to the left: the bearing is between the legs, not at the nearer.
+  RangeReadings legs = Rotated(Legs(0.8), 0.08);
+  legs.laser.erase(std::remove_if(legs.laser.begin(), legs.laser.end(),
+                                  [](const Eigen::Vector2d& p) {
+                                    return std::abs(std::atan2(p.y(), p.x())) > 0.26;
+                                  }),
+                   legs.laser.end());
+  auto f = ObserveFront(legs, o);
+  ASSERT_EQ(f.kind, FrontKind::kPerson);
+  ASSERT_TRUE(f.bearing);
+  EXPECT_NEAR(*f.bearing, 0.08, 0.02);  // the nearer leg alone: 0.08 - 0.12 rad
+  // A counter seen 6 deg askew: the bearing is its normal, to face it squarely.
+  f = ObserveFront(Rotated(Wall(0.6), -0.1), o);
+  ASSERT_EQ(f.kind, FrontKind::kCounter);
+  ASSERT_TRUE(f.bearing);
+  EXPECT_NEAR(*f.bearing, -0.1, 1e-3);
+  // A sonar echo alone has no bearing to steer by.
+  RangeReadings sonar;
+  sonar.sonar = {{0.0, 0.9}};
+  EXPECT_FALSE(ObserveFront(sonar, o).bearing);
 }
 
 TEST(FrontOptions, BadValuesNameTheKey) {

@@ -169,7 +169,9 @@ TEST(StandInLine, CurvedLineJoinsAlongTheLocalDirectionAndFollowsTheCurve) {
   EXPECT_NEAR(perception::WrapAngle(last_view->yaw - (direction - M_PI / 2)), 0.0, 0.05);
   EXPECT_NEAR(Distance(*last_view, expected), f.options.look_distance_m, 1e-6);
   ASSERT_TRUE(t.last().done) << t.States();
-  // Moving up, it followed the curve: never farther than 0.25 m from the polyline of the line.
+  // Moving up, it followed the curve: never farther than 0.3 m from the polyline of the line.
+  // (It steers towards the person the laser sees ahead, so it cuts the curve's chord a little:
+  // 0.27 m here, against 0.25 m when it steered by the route alone.)
   std::vector<Eigen::Vector2d> poly;
   for (const auto& s : f.slots) poly.push_back(scenario::Xy(s));
   poly.push_back(scenario::Xy(expected));
@@ -185,7 +187,7 @@ TEST(StandInLine, CurvedLineJoinsAlongTheLocalDirectionAndFollowsTheCurve) {
     }
     worst = std::max(worst, best);
   }
-  EXPECT_LT(worst, 0.25);
+  EXPECT_LT(worst, 0.3);
 }
 
 TEST(StandInLine, IgnoresABystanderBesideTheLine) {

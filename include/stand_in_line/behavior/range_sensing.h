@@ -5,6 +5,7 @@
 // counter (a smooth surface) from a person (legs).
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,7 +63,18 @@ struct FrontObservation {
   double residual = 0;  // [m] rms distance of its returns to the fitted line
   double extent = 0;    // [m] span of its returns along the fitted line
   int objects = 0;      // laser objects (clusters) in the cone
+  // [rad, base_link, CCW from the front] bearing of the nearest thing the laser sees: the mean of
+  // its returns within a body's width (kBodyWidthM) of the nearest return, so that a person's two
+  // legs count as one. Empty when the nearest return is a sonar echo without laser returns. The
+  // robot steers by it in line: it is measured now, unlike a map-frame route point, which drifts
+  // with the dead-reckoned pose. For a counter, the bearing of its normal (its nearest point on
+  // the fitted line): turning to it faces the counter squarely.
+  std::optional<double> bearing;
 };
+
+// [m] returns within this distance of the nearest one belong to the same body (a person's legs
+// stand up to ~0.35 m apart; two people in line stand >= 0.5 m apart).
+inline constexpr double kBodyWidthM = 0.4;
 
 // Classifies what is ahead: the nearest laser object is the counter when smooth and wide enough,
 // otherwise a person; sonar echoes in the cone without laser returns are a person (something to

@@ -77,6 +77,17 @@ struct StandInLineOptions {
   double turn_gain = 1.0;    // [1/s] turn rate per radian of heading error
   // [m] a route point (where a person stood) is passed when the robot comes this close.
   double waypoint_reached_m = 0.3;
+  // In line, the robot steers towards the person the laser sees ahead (FrontObservation's
+  // bearing) while that return lies near the route the people ahead stood on; farther off
+  // (someone leaving the counter, a passer-by) it steers along the route. "Near" is
+  // laser_follow_m plus the return's range times tan(laser_follow_drift_rad): the route is in
+  // the map frame and the dead-reckoned heading drifts (0.24 rad measured after a 6-person line
+  // with 3 %/sqrt(rad) odometry noise), which moves a return seen 1.2 m ahead ~0.3 m off it.
+  double laser_follow_m = 0.5;          // [m]
+  double laser_follow_drift_rad = 0.3;  // [rad]
+  // [m] along the route the robot steers towards the first point at least this far away, so a
+  // point the drifting pose has passed to one side does not swing it round (pure pursuit).
+  double route_lookahead_m = 0.8;
   // [m] the counter is reached when the laser sees it this close (robot radius 0.3 m, §4's
   // 24 inch base, plus a 25 cm reach for the attendant).
   double counter_stop_distance_m = 0.55;
@@ -240,8 +251,13 @@ class StandInLine {
   double FollowSpeed(const FrontObservation& front, const social::Pose2& robot);
   // [rad] heading error towards the next route point (the curve of the line), and the turn
   // rate [rad/s] that reduces it.
-  double HeadingError(const social::Pose2& robot) const;
-  double FollowTurn(const social::Pose2& robot) const;
+  // With `front`, towards the person the laser sees ahead when they stand on the route.
+  double HeadingError(const social::Pose2& robot, const FrontObservation* front = nullptr) const;
+  double FollowTurn(const social::Pose2& robot, const FrontObservation* front = nullptr) const;
+  // [m] distance from `point` to the route's polyline (from the robot's next point to the head).
+  double RouteDistance(const Eigen::Vector2d& point) const;
+  // Whether the route's points from the robot's end to the head lie on one straight line.
+  bool RestIsStraight() const;
   // [m] how far the person ahead (route_ point `index`) stands from the axis the people ahead
   // of them define.
   double AxisOffset(size_t index) const;
@@ -271,7 +287,8 @@ class StandInLine {
   social::Pose2 still_at_;  // where the person ahead was when they last moved
   double still_since_ = 0;
   bool asked_front_ = false;
-  size_t ask_index_ = 0;  // route_ index of the person asked
+  size_t ask_index_ = 0;         // route_ index of the person asked
+  bool followed_laser_ = false;  // in line, the last person the laser saw ahead was on the route
   std::optional<int> server_;
 };
 
