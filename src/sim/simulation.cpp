@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "stand_in_line/navigation/geometry.h"
 #include "stand_in_line/perception/person.h"
 #include "stand_in_line/sim/map_boxes.h"
 
@@ -379,8 +380,8 @@ void Simulation::Sense() {
   ranges_.sonar.clear();
   const auto& sonars = robot_->Sonars();
   for (size_t i = 0; i < sonars.size() && i < sonar_.size(); ++i) {
-    // From the transducer, mounted on the ring facing outwards, to the base_link origin.
-    ranges_.sonar.push_back({sonars[i].yaw, sonars[i].position.head<2>().norm() + sonar_[i]});
+    ranges_.sonar.push_back(
+        navigation::SonarFromTransducer(sonars[i].position.head<2>(), sonars[i].yaw, sonar_[i]));
   }
   ranges_.laser.clear();
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);

@@ -227,14 +227,9 @@ void Trial::Localize() {
 
 social::Pose2 Trial::Estimate() const {
   if (dead_reckoning_) {
-    // anchor + the odometry motion since the anchor, in the anchor's frame.
     const RobotPose o = sim_->Odometry();
-    const double dx = o.x - anchor_odometry_.x, dy = o.y - anchor_odometry_.y;
-    const double c = std::cos(anchor_odometry_.yaw), s = std::sin(anchor_odometry_.yaw);
-    const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
-    const double ca = std::cos(anchor_.yaw), sa = std::sin(anchor_.yaw);
-    return {anchor_.x + ca * lx - sa * ly, anchor_.y + sa * lx + ca * ly,
-            WrapAngle(anchor_.yaw + o.yaw - anchor_odometry_.yaw)};
+    return navigation::DeadReckon(
+        anchor_, {anchor_odometry_.x, anchor_odometry_.y, anchor_odometry_.yaw}, {o.x, o.y, o.yaw});
   }
   if (filter_) return filter_->Estimate().pose;
   const RobotPose o = sim_->Odometry();
