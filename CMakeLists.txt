@@ -79,7 +79,8 @@ add_library(stand_in_line_ros ${SIL_ROS_SOURCES})
 target_include_directories(stand_in_line_ros PUBLIC include)
 target_include_directories(stand_in_line_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(stand_in_line_ros PUBLIC
-  stand_in_line_core stand_in_line_speech ${catkin_LIBRARIES} urdfdom::urdfdom_model)
+  stand_in_line_core stand_in_line_sim stand_in_line_speech ${catkin_LIBRARIES}
+  urdfdom::urdfdom_model)
 target_compile_options(stand_in_line_ros PRIVATE ${SIL_WARNINGS})
 # Generated message, action and dynamic_reconfigure headers come first.
 add_dependencies(stand_in_line_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg
@@ -112,8 +113,7 @@ install(TARGETS stand_in_line_core stand_in_line_sim stand_in_line_speech stand_
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS sil ${SIL_NODE_TARGETS} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-# When launch/ exists, add it here (catkin_lint: an install of a missing directory is an error).
-install(DIRECTORY config data urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config data launch urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # --- benchmarks -------------------------------------------------------------------------------
 # The accuracy sweep (bench/detection_accuracy.cpp) needs only the libraries.

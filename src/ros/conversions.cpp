@@ -6,6 +6,8 @@
 
 #include <cv_bridge/cv_bridge.h>
 #include <sensor_msgs/image_encodings.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2/utils.h>
 #include <opencv2/imgproc.hpp>
 
 namespace stand_in_line_ros {
@@ -228,6 +230,62 @@ stand_in_line::perception::StereoCalibration CalibrationFromRos(
     const sensor_msgs::CameraInfo& left, const sensor_msgs::CameraInfo& right) {
   return stand_in_line::perception::StereoCalibration::FromCameraInfo(FromRos(left),
                                                                       FromRos(right));
+}
+
+nav_msgs::OccupancyGrid ToRos(const stand_in_line::navigation::OccupancyMap& map,
+                              const std_msgs::Header& header) {
+  using stand_in_line::navigation::CellState;
+  nav_msgs::OccupancyGrid grid;
+  grid.header = header;
+  grid.info.map_load_time = header.stamp;
+  grid.info.resolution = static_cast<float>(map.Resolution());
+  grid.info.width = static_cast<uint32_t>(map.Width());
+  grid.info.height = static_cast<uint32_t>(map.Height());
+  grid.info.origin =
+      ToRos(stand_in_line::navigation::Pose2{map.Origin().x(), map.Origin().y(), map.Origin().z()});
+  grid.data.resize(static_cast<size_t>(map.Width()) * static_cast<size_t>(map.Height()));
+  for (int j = 0; j < map.Height(); ++j) {
+    for (int i = 0; i < map.Width(); ++i) {
+      const CellState s = map.State(i, j);
+      grid.data[static_cast<size_t>(j) * map.Width() + i] =
+          s == CellState::kFree ? 0 : (s == CellState::kOccupied ? 100 : -1);
+    }
+  }
+  return grid;
+}
+
+geometry_msgs::Pose ToRos(const stand_in_line::navigation::Pose2& pose) {
+  geometry_msgs::Pose p;
+  p.position.x = pose.x;
+  p.position.y = pose.y;
+  tf2::Quaternion q;
+  q.setRPY(0, 0, pose.yaw);
+  p.orientation.x = q.x();
+  p.orientation.y = q.y();
+  p.orientation.z = q.z();
+  p.orientation.w = q.w();
+  return p;
+}
+
+stand_in_line::navigation::Pose2 FromRos(const geometry_msgs::Pose& pose) {
+  return {pose.position.x, pose.position.y, tf2::getYaw(pose.orientation)};
+}
+
+nav_msgs::Path PathToRos(const std::vector<Eigen::Vector2d>& points,
+                         const std_msgs::Header& header) {
+  nav_msgs::Path path;
+  path.header = header;
+  for (size_t k = 0; k < points.size(); ++k) {
+    const Eigen::Vector2d d = k + 1 < points.size()
+                                  ? points[k + 1] - points[k]
+                                  : (k > 0 ? points[k] - points[k - 1] : Eigen::Vector2d(1, 0));
+    geometry_msgs::PoseStamped p;
+    p.header = header;
+    p.pose = ToRos(
+        stand_in_line::navigation::Pose2{points[k].x(), points[k].y(), std::atan2(d.y(), d.x())});
+    path.poses.push_back(p);
+  }
+  return path;
 }
 
 }  // namespace stand_in_line_ros

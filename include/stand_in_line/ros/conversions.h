@@ -8,6 +8,9 @@
 #include <string>
 #include <vector>
 
+#include <geometry_msgs/Pose.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <std_msgs/Header.h>
@@ -15,6 +18,8 @@
 
 #include "stand_in_line/LineState.h"
 #include "stand_in_line/PersonArray.h"
+#include "stand_in_line/navigation/geometry.h"
+#include "stand_in_line/navigation/occupancy_map.h"
 #include "stand_in_line/perception/camera.h"
 #include "stand_in_line/perception/person.h"
 #include "stand_in_line/social/line_model.h"
@@ -89,5 +94,19 @@ sensor_msgs::CameraInfo ToRos(const stand_in_line::perception::CameraInfo& info,
 // a rectified horizontal pair (perception::StereoCalibration::FromCameraInfo).
 stand_in_line::perception::StereoCalibration CalibrationFromRos(
     const sensor_msgs::CameraInfo& left, const sensor_msgs::CameraInfo& right);
+
+// The map as map_server serves it: free 0, occupied 100, unknown -1, row 0 at the origin (the
+// grid's j = 0), the metadata's resolution and origin (x, y, yaw).
+nav_msgs::OccupancyGrid ToRos(const stand_in_line::navigation::OccupancyMap& map,
+                              const std_msgs::Header& header);
+
+// A planar pose [m, m, rad] as a geometry_msgs/Pose (z = 0, yaw about +z) and back (the yaw of
+// the quaternion; roll and pitch are dropped).
+geometry_msgs::Pose ToRos(const stand_in_line::navigation::Pose2& pose);
+stand_in_line::navigation::Pose2 FromRos(const geometry_msgs::Pose& pose);
+
+// A plan's points (map frame) as a nav_msgs/Path; each pose faces the next point.
+nav_msgs::Path PathToRos(const std::vector<Eigen::Vector2d>& points,
+                         const std_msgs::Header& header);
 
 }  // namespace stand_in_line_ros

@@ -84,8 +84,9 @@ int RunNode(int argc, char** argv, const std::string& name, int threads = 1) {
     }
   } catch (const std::exception& e) {
     ROS_FATAL("%s: %s", ros::this_node::getName().c_str(), e.what());
-    // Let rosout take the message before the process goes.
-    ros::Duration(0.2).sleep();
+    // Let rosout take the message before the process goes (wall time: under use_sim_time a
+    // node that failed may be the one that would have published /clock).
+    ros::WallDuration(0.2).sleep();
     return 1;
   }
   return 0;

@@ -1,0 +1,57 @@
+#pragma once
+
+// base_control: the last guard between every velocity request and the wheels (the Base Control
+// module of the paper's Figure 12; stand_in_line::navigation::BaseControl): speed limits, stop on
+// bump, guarded motion from the laser strip and the sonar ring, stop on stale sensors.
+//
+// Subscribes:
+//   cmd_vel        geometry_msgs/Twist   requests from any module (linear.x [m/s], angular.z
+//                  [rad/s], base_link); a non-finite one is logged and ignored; none newer than
+//                  ~cmd_timeout_s means stop
+//   scan, sonar/<i>, bump                the range sensors (range_input.h; mounts from tf)
+// Publishes (at ~rate_hz):
+//   base/cmd_vel   geometry_msgs/Twist   the guarded command: clipped to the limits, slowed or
+//                  stopped before obstacles (only linear.x and angular.z are set)
+//   base/blocked   std_msgs/Bool         a requested translation was stopped (an obstacle, the
+//                  bump hold or stale readings)
+// Parameters (private; an unknown one is an error):
+//   ~config        navigation YAML (config/navigation.yaml; its base_control section is used);
+//                  default: built-in defaults
+//   ~rate_hz       [Hz] (default 10: the control cycle BaseControl's reaction time assumes)
+//   ~cmd_timeout_s [s] (default 0.5)
+//   ~sonars        transducers in the ring (default 24)
+//   ~base_frame    (default "base_link")
+
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <geometry_msgs/Twist.h>
+#include <ros/ros.h>
+
+#include "stand_in_line/navigation/base_control.h"
+#include "stand_in_line/ros/range_input.h"
+
+namespace stand_in_line_ros {
+
+class BaseControlNode {
+ public:
+  BaseControlNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+
+ private:
+  void OnCmdVel(const geometry_msgs::Twist& twist);
+  void OnTimer(const ros::TimerEvent& event);
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  std::unique_ptr<stand_in_line::navigation::BaseControl> control_;
+  std::unique_ptr<RangeInput> ranges_;
+  double cmd_timeout_s_ = 0.5;
+  stand_in_line::navigation::Velocity2 command_;
+  ros::Time command_time_;
+  bool have_command_ = false;
+  ros::Publisher cmd_pub_, blocked_pub_;
+  ros::Subscriber cmd_sub_;
+  ros::Timer timer_;
+};
+
+}  // namespace stand_in_line_ros

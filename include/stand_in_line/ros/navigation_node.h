@@ -1,0 +1,111 @@
+#pragma once
+
+// navigation: localization on the map, planning and path following (the Navigation module of the
+// paper's Figure 12; navigation::ParticleFilter + GridPlanner + Navigator, as the headless trials
+// use them), with move_base's interface so that rviz and actionlib clients can send goals.
+//
+// Localization: Monte Carlo on odometry, laser and sonar against the map at every odometry
+// message; while navigation/hold_localization is true the estimate is carried on by odometry
+// alone from where the filter left it (navigation::DeadReckon: in line the laser sees mostly
+// legs, and the filter drifts there), and when it turns false the filter restarts around that
+// pose. The trials do the same (sim::Trial).
+//
+// Subscribes:
+//   odom                        nav_msgs/Odometry     the wheel odometry (frame odom)
+//   scan, sonar/<i>, bump       the range sensors (range_input.h; mounts from tf)
+//   base/blocked                std_msgs/Bool         base_control stopped a translation
+//   navigation/hold_localization  std_msgs/Bool       see above
+//   initialpose                 geometry_msgs/PoseWithCovarianceStamped  (rviz's 2D Pose
+//                               Estimate, frame map): the filter restarts there with the
+//                               message's standard deviations (~initial_spread_* when zero)
+//   /move_base_simple/goal      geometry_msgs/PoseStamped  (rviz's 2D Nav Goal): sent on as a
+//                               move_base action goal
+// Publishes:
+//   map          nav_msgs/OccupancyGrid  latched, frame map
+//   amcl_pose    geometry_msgs/PoseWithCovarianceStamped  the estimate (x, y, yaw covariance)
+//   /tf          map -> odom, stamped with the odometry's time + ~transform_tolerance_s
+//   plan         nav_msgs/Path           the current plan (frame map), on every (re)plan
+//   cmd_vel      geometry_msgs/Twist     only while a goal is active (to base_control); one zero
+//                                        Twist when the goal ends
+// Action server:
+//   move_base    move_base_msgs/MoveBaseAction  target_pose in frame map (or one tf can transform
+//                to map); succeeds on arrival (the robot faces the goal's yaw), aborts with the
+//                planner's or navigator's reason, preemptable; feedback: the estimate
+// Parameters (private; an unknown one is an error):
+//   ~map                 map_server YAML; default: the scenario's map
+//   ~scenario            scenario YAML (data/scenarios/*.yaml): its map and its robot.start as the
+//                        initial pose; one of ~map and ~scenario is required
+//   ~initial_pose        [x, y, yaw] in map [m, rad]; default the scenario's robot.start, else the
+//                        first odometry pose
+//   ~initial_spread_m, ~initial_spread_rad  the filter's initial standard deviations (0.1, 0.05)
+//   ~config              navigation YAML (config/navigation.yaml); default: built-in defaults
+//   ~sonars              (24), ~base_frame ("base_link"), ~odom_frame ("odom"), ~map_frame ("map")
+//   ~transform_tolerance_s  [s] (0.1)
+//   ~readings_timeout_s  [s] range readings older than this are not used by the filter (0.5)
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <actionlib/server/simple_action_server.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "stand_in_line/navigation/navigator.h"
+#include "stand_in_line/navigation/occupancy_map.h"
+#include "stand_in_line/navigation/particle_filter.h"
+#include "stand_in_line/ros/range_input.h"
+
+namespace stand_in_line_ros {
+
+class NavigationNode {
+ public:
+  NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+
+ private:
+  void OnOdom(const nav_msgs::Odometry& odom);
+  void OnHold(const std_msgs::Bool& hold);
+  void OnInitialPose(const geometry_msgs::PoseWithCovarianceStamped& pose);
+  void OnSimpleGoal(const geometry_msgs::PoseStamped& goal);
+  void OnGoal();
+  void OnPreempt();
+  void StepNavigator(const ros::Time& stamp);
+  void Stop();
+  void PublishPlan(const ros::Time& stamp);
+
+  stand_in_line::navigation::OccupancyMap map_;
+  stand_in_line::navigation::NavigationOptions options_;
+  std::unique_ptr<stand_in_line::navigation::ParticleFilter> filter_;
+  std::unique_ptr<stand_in_line::navigation::Navigator> navigator_;
+  std::optional<stand_in_line::navigation::Pose2> initial_pose_;
+  Eigen::Vector3d spread_ = Eigen::Vector3d(0.1, 0.1, 0.05);
+  std::string base_frame_, odom_frame_, map_frame_;
+  double transform_tolerance_s_ = 0.1;
+  double readings_timeout_s_ = 0.5;
+
+  bool have_odom_ = false;
+  stand_in_line::navigation::Pose2 last_odom_;
+  stand_in_line::navigation::PoseEstimate estimate_;
+  bool hold_ = false;
+  stand_in_line::navigation::Pose2 anchor_, anchor_odom_;
+  bool base_blocked_ = false;
+  bool active_ = false;
+  int simple_goals_ = 0;
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  std::unique_ptr<RangeInput> ranges_;
+  ros::Publisher map_pub_, pose_pub_, plan_pub_, cmd_pub_, simple_goal_pub_;
+  ros::Subscriber odom_sub_, hold_sub_, initial_sub_, simple_goal_sub_, blocked_sub_;
+  std::unique_ptr<actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>> server_;
+};
+
+}  // namespace stand_in_line_ros

@@ -1,0 +1,51 @@
+<launch>
+  <!-- The simulated Xavier in a scenario's world (issue 6): the sim node owns the time
+       (/clock), the robot's module nodes run on it. Includable: coffee_run.launch adds the
+       behaviour nodes. Topics: include/stand_in_line/ros/*_node.h.
+         roslaunch stand_in_line sim.launch [scenario:=...] [realtime_factor:=1.0] -->
+  <arg name="scenario" default="$(find stand_in_line)/data/scenarios/coffee.yaml"/>
+  <arg name="realtime_factor" default="1.0"/>
+  <arg name="camera_rate_hz" default="1.25"/>
+  <arg name="seed" default="-1" doc="-1: the scenario's seed"/>
+  <arg name="stereo_vision" default="true" doc="run the people detector on the rendered pair"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <param name="robot_description" textfile="$(find stand_in_line)/urdf/xavier.urdf"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+
+  <node pkg="stand_in_line" type="sim" name="sim" output="screen" required="true">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="config" value="$(find stand_in_line)/config/sim.yaml"/>
+    <param name="realtime_factor" value="$(arg realtime_factor)"/>
+    <param name="camera_rate_hz" value="$(arg camera_rate_hz)"/>
+    <param name="seed" value="$(arg seed)"/>
+  </node>
+
+  <node pkg="stand_in_line" type="base_control" name="base_control" output="screen">
+    <param name="config" value="$(find stand_in_line)/config/navigation.yaml"/>
+  </node>
+
+  <node pkg="stand_in_line" type="navigation" name="navigation" output="screen">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="config" value="$(find stand_in_line)/config/navigation.yaml"/>
+  </node>
+
+  <node pkg="stand_in_line" type="pan_tilt" name="pan_tilt" output="screen">
+    <param name="config" value="$(find stand_in_line)/config/pan_tilt.yaml"/>
+  </node>
+
+  <node pkg="stand_in_line" type="text_to_speech" name="text_to_speech" output="screen">
+    <param name="config" value="$(find stand_in_line)/config/speech.yaml"/>
+  </node>
+
+  <node pkg="stand_in_line" type="stereo_vision" name="stereo_vision" output="screen"
+        if="$(arg stereo_vision)">
+    <param name="config" value="$(find stand_in_line)/config/perception.yaml"/>
+    <!-- The left camera's optical centre at tilt 0: pan joint 1.25 + tilt 0.05 + 0.05 (URDF). -->
+    <param name="camera_height" value="1.35"/>
+    <remap from="left/image_rect" to="stereo/left/image_rect"/>
+    <remap from="right/image_rect" to="stereo/right/image_rect"/>
+    <remap from="left/camera_info" to="stereo/left/camera_info"/>
+    <remap from="right/camera_info" to="stereo/right/camera_info"/>
+  </node>
+</launch>

@@ -1,0 +1,69 @@
+#include "stand_in_line/ros/base_control_node.h"
+
+#include <cmath>
+
+#include <std_msgs/Bool.h>
+
+#include "stand_in_line/navigation/navigator.h"  // NavigationOptions
+#include "stand_in_line/ros/node.h"
+
+namespace stand_in_line_ros {
+
+using stand_in_line::OptionError;
+using stand_in_line::navigation::BaseControl;
+using stand_in_line::navigation::NavigationOptions;
+
+BaseControlNode::BaseControlNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : tf_listener_(tf_buffer_) {
+  NodeParams params(private_nh);
+  const std::string config = params.ConfigPath();
+  const double rate_hz = params.Get<double>("rate_hz", 10.0);
+  cmd_timeout_s_ = params.Get<double>("cmd_timeout_s", 0.5);
+  const int sonars = params.Get<int>("sonars", 24);
+  const std::string base_frame = params.Get<std::string>("base_frame", "base_link");
+  params.Finish();
+  if (!(rate_hz > 0) || rate_hz > 1000) throw OptionError("~rate_hz: must be in (0, 1000]");
+  if (!(cmd_timeout_s_ > 0)) throw OptionError("~cmd_timeout_s: must be > 0");
+  if (sonars < 0) throw OptionError("~sonars: must be >= 0");
+  const NavigationOptions options =
+      config.empty() ? NavigationOptions{} : NavigationOptions::LoadFile(config);
+  options.base_control.Validate();
+  control_ = std::make_unique<BaseControl>(options.base_control);
+  ranges_ = std::make_unique<RangeInput>(nh, sonars, base_frame, &tf_buffer_);
+  cmd_pub_ = nh.advertise<geometry_msgs::Twist>("base/cmd_vel", 10);
+  blocked_pub_ = nh.advertise<std_msgs::Bool>("base/blocked", 10);
+  cmd_sub_ = nh.subscribe("cmd_vel", 10, &BaseControlNode::OnCmdVel, this);
+  timer_ = nh.createTimer(ros::Duration(1.0 / rate_hz), &BaseControlNode::OnTimer, this);
+  ROS_INFO("base_control: up to %.2f m/s, %.2f rad/s, clearance %.2f m, %.0f Hz",
+           options.base_control.max_v, options.base_control.max_w, options.base_control.clearance_m,
+           rate_hz);
+}
+
+void BaseControlNode::OnCmdVel(const geometry_msgs::Twist& twist) {
+  if (!std::isfinite(twist.linear.x) || !std::isfinite(twist.angular.z)) {
+    ROS_ERROR("base_control: cmd_vel (%g, %g) is not finite; ignored", twist.linear.x,
+              twist.angular.z);
+    return;
+  }
+  command_ = {twist.linear.x, twist.angular.z};
+  command_time_ = ros::Time::now();
+  have_command_ = true;
+}
+
+void BaseControlNode::OnTimer(const ros::TimerEvent& event) {
+  (void)event;
+  const ros::Time now = ros::Time::now();  // follows /clock under use_sim_time
+  stand_in_line::navigation::Velocity2 command;
+  if (have_command_ && (now - command_time_).toSec() <= cmd_timeout_s_) command = command_;
+  const stand_in_line::navigation::BaseControlOutput out =
+      control_->Step(now.toSec(), command, ranges_->Readings(), ranges_->Time(), ranges_->Bumped());
+  geometry_msgs::Twist twist;
+  twist.linear.x = out.velocity.v;
+  twist.angular.z = out.velocity.w;
+  cmd_pub_.publish(twist);
+  std_msgs::Bool blocked;
+  blocked.data = out.blocked;
+  blocked_pub_.publish(blocked);
+}
+
+}  // namespace stand_in_line_ros

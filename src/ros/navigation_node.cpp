@@ -1,0 +1,275 @@
+#include "stand_in_line/ros/navigation_node.h"
+
+#include <cmath>
+#include <vector>
+
+#include <geometry_msgs/Twist.h>
+#include <move_base_msgs/MoveBaseActionGoal.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+#include "stand_in_line/ros/conversions.h"
+#include "stand_in_line/ros/node.h"
+#include "stand_in_line/sim/scenario.h"
+
+namespace stand_in_line_ros {
+
+using stand_in_line::OptionError;
+using stand_in_line::navigation::NavigationOptions;
+using stand_in_line::navigation::Navigator;
+using stand_in_line::navigation::NavState;
+using stand_in_line::navigation::OccupancyMap;
+using stand_in_line::navigation::ParticleFilter;
+using stand_in_line::navigation::Pose2;
+
+NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : tf_listener_(tf_buffer_) {
+  NodeParams params(private_nh);
+  const std::string map_path = params.Get<std::string>("map", "");
+  const std::string scenario_path = params.Get<std::string>("scenario", "");
+  const std::vector<double> initial = params.Get<std::vector<double>>("initial_pose", {});
+  spread_.x() = spread_.y() = params.Get<double>("initial_spread_m", 0.1);
+  spread_.z() = params.Get<double>("initial_spread_rad", 0.05);
+  const std::string config = params.ConfigPath();
+  const int sonars = params.Get<int>("sonars", 24);
+  base_frame_ = params.Get<std::string>("base_frame", "base_link");
+  odom_frame_ = params.Get<std::string>("odom_frame", "odom");
+  map_frame_ = params.Get<std::string>("map_frame", "map");
+  transform_tolerance_s_ = params.Get<double>("transform_tolerance_s", 0.1);
+  readings_timeout_s_ = params.Get<double>("readings_timeout_s", 0.5);
+  params.Finish();
+  if (!initial.empty() && initial.size() != 3) {
+    throw OptionError("~initial_pose: must be [x, y, yaw], got " + std::to_string(initial.size()) +
+                      " numbers");
+  }
+  if (!(spread_.x() >= 0) || !(spread_.z() >= 0)) {
+    throw OptionError("~initial_spread_m, ~initial_spread_rad: must be >= 0");
+  }
+  if (sonars < 0) throw OptionError("~sonars: must be >= 0");
+  if (!scenario_path.empty()) {
+    const stand_in_line::sim::Scenario scenario = stand_in_line::sim::Scenario::Load(scenario_path);
+    map_ = scenario.map;
+    initial_pose_ = scenario.robot_start;
+  }
+  if (!map_path.empty()) map_ = OccupancyMap::Load(map_path);
+  if (map_path.empty() && scenario_path.empty()) {
+    throw OptionError("~map or ~scenario: one of them is required");
+  }
+  if (!initial.empty()) initial_pose_ = Pose2{initial[0], initial[1], initial[2]};
+  options_ = config.empty() ? NavigationOptions{} : NavigationOptions::LoadFile(config);
+  filter_ = std::make_unique<ParticleFilter>(map_, options_.particle_filter);
+  navigator_ =
+      std::make_unique<Navigator>(map_, options_.planner, options_.follower, options_.navigator);
+  ranges_ = std::make_unique<RangeInput>(nh, sonars, base_frame_, &tf_buffer_);
+
+  map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+  pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 10);
+  plan_pub_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
+  cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
+  simple_goal_pub_ = nh.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
+  std_msgs::Header header;
+  header.frame_id = map_frame_;
+  header.stamp = ros::Time::now();
+  map_pub_.publish(ToRos(map_, header));
+
+  odom_sub_ = nh.subscribe("odom", 10, &NavigationNode::OnOdom, this);
+  hold_sub_ = nh.subscribe("navigation/hold_localization", 10, &NavigationNode::OnHold, this);
+  initial_sub_ = nh.subscribe("initialpose", 1, &NavigationNode::OnInitialPose, this);
+  simple_goal_sub_ = nh.subscribe("/move_base_simple/goal", 1, &NavigationNode::OnSimpleGoal, this);
+  blocked_sub_ = nh.subscribe<std_msgs::Bool>(
+      "base/blocked", 10, [this](const std_msgs::BoolConstPtr& b) { base_blocked_ = b->data; });
+  server_ = std::make_unique<actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>>(
+      nh, "move_base", false);
+  server_->registerGoalCallback([this] { OnGoal(); });
+  server_->registerPreemptCallback([this] { OnPreempt(); });
+  server_->start();
+  ROS_INFO("navigation: map %d x %d at %.3f m, %d particles%s", map_.Width(), map_.Height(),
+           map_.Resolution(), options_.particle_filter.particles,
+           initial_pose_ ? "" : ", starting at the first odometry pose");
+}
+
+void NavigationNode::OnOdom(const nav_msgs::Odometry& odom) {
+  const Pose2 o = FromRos(odom.pose.pose);
+  if (!std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.yaw)) {
+    ROS_ERROR("navigation: odometry (%g, %g, %g) is not finite; ignored", o.x, o.y, o.yaw);
+    return;
+  }
+  if (!have_odom_) {
+    have_odom_ = true;
+    last_odom_ = o;
+    filter_->Initialize(initial_pose_.value_or(o), spread_);
+    estimate_ = filter_->Estimate();
+  }
+  if (hold_) {
+    estimate_.pose = stand_in_line::navigation::DeadReckon(anchor_, anchor_odom_, o);
+  } else {
+    filter_->Predict(last_odom_, o);
+    if (odom.header.stamp.toSec() - ranges_->Time() <= readings_timeout_s_) {
+      filter_->Update(ranges_->Readings());
+    }
+    estimate_ = filter_->Estimate();
+  }
+  last_odom_ = o;
+
+  geometry_msgs::PoseWithCovarianceStamped pose;
+  pose.header.stamp = odom.header.stamp;
+  pose.header.frame_id = map_frame_;
+  pose.pose.pose = ToRos(estimate_.pose);
+  const int index[3] = {0, 1, 5};  // x, y, yaw in the 6x6 (x, y, z, roll, pitch, yaw)
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c)
+      pose.pose.covariance[index[r] * 6 + index[c]] = estimate_.covariance(r, c);
+  }
+  pose_pub_.publish(pose);
+
+  // map -> odom = estimate * odom^-1, as AMCL publishes it (future-dated by the tolerance).
+  const Pose2 map_odom =
+      stand_in_line::navigation::Compose(estimate_.pose, stand_in_line::navigation::Inverse(o));
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = odom.header.stamp + ros::Duration(transform_tolerance_s_);
+  t.header.frame_id = map_frame_;
+  t.child_frame_id = odom_frame_;
+  const geometry_msgs::Pose p = ToRos(map_odom);
+  t.transform.translation.x = p.position.x;
+  t.transform.translation.y = p.position.y;
+  t.transform.rotation = p.orientation;
+  tf_broadcaster_.sendTransform(t);
+
+  StepNavigator(odom.header.stamp);
+}
+
+void NavigationNode::OnHold(const std_msgs::Bool& hold) {
+  if (hold.data == hold_) return;
+  if (hold.data) {
+    anchor_ = estimate_.pose;
+    anchor_odom_ = last_odom_;
+    hold_ = true;
+    ROS_INFO("navigation: localization held (odometry only) from (%.2f, %.2f, %.2f)", anchor_.x,
+             anchor_.y, anchor_.yaw);
+  } else {
+    hold_ = false;
+    filter_->Initialize(estimate_.pose, spread_);
+    ROS_INFO("navigation: localization resumes around (%.2f, %.2f, %.2f)", estimate_.pose.x,
+             estimate_.pose.y, estimate_.pose.yaw);
+  }
+}
+
+void NavigationNode::OnInitialPose(const geometry_msgs::PoseWithCovarianceStamped& msg) {
+  const Pose2 pose = FromRos(msg.pose.pose);
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
+    ROS_ERROR("navigation: initialpose is not finite; ignored");
+    return;
+  }
+  const auto sigma = [](double variance, double fallback) {
+    return std::isfinite(variance) && variance > 0 ? std::sqrt(variance) : fallback;
+  };
+  const Eigen::Vector3d s(sigma(msg.pose.covariance[0], spread_.x()),
+                          sigma(msg.pose.covariance[7], spread_.y()),
+                          sigma(msg.pose.covariance[35], spread_.z()));
+  filter_->Initialize(pose, s);
+  estimate_ = filter_->Estimate();
+  initial_pose_ = pose;
+  if (hold_) {
+    anchor_ = pose;
+    anchor_odom_ = last_odom_;
+  }
+  ROS_INFO("navigation: initial pose (%.2f, %.2f, %.2f)", pose.x, pose.y, pose.yaw);
+}
+
+void NavigationNode::OnSimpleGoal(const geometry_msgs::PoseStamped& goal) {
+  move_base_msgs::MoveBaseActionGoal action;
+  action.header.stamp = ros::Time::now();
+  action.goal_id.stamp = action.header.stamp;
+  action.goal_id.id = ros::this_node::getName() + "/simple_goal_" + std::to_string(++simple_goals_);
+  action.goal.target_pose = goal;
+  simple_goal_pub_.publish(action);
+}
+
+void NavigationNode::OnGoal() {
+  const auto goal = server_->acceptNewGoal();
+  if (!goal) return;
+  geometry_msgs::PoseStamped target = goal->target_pose;
+  if (!target.header.frame_id.empty() && target.header.frame_id != map_frame_) {
+    try {
+      target = tf_buffer_.transform(target, map_frame_, ros::Duration(0.5));
+    } catch (const tf2::TransformException& e) {
+      Stop();
+      server_->setAborted(move_base_msgs::MoveBaseResult(),
+                          "goal frame " + target.header.frame_id + ": " + e.what());
+      return;
+    }
+  }
+  const Pose2 g = FromRos(target.pose);
+  if (!std::isfinite(g.x) || !std::isfinite(g.y) || !std::isfinite(g.yaw)) {
+    Stop();
+    server_->setAborted(move_base_msgs::MoveBaseResult(), "goal is not finite");
+    return;
+  }
+  const ros::Time now = ros::Time::now();
+  const auto& plan = navigator_->SetGoal(g, true, estimate_.pose, now.toSec());
+  PublishPlan(now);
+  if (!plan.Ok() || navigator_->State() == NavState::kFailed) {
+    Stop();
+    ROS_WARN("navigation: no plan to (%.2f, %.2f): %s", g.x, g.y, plan.message.c_str());
+    server_->setAborted(move_base_msgs::MoveBaseResult(), plan.message);
+    return;
+  }
+  active_ = true;
+  ROS_INFO("navigation: planned %.1f m to (%.2f, %.2f, %.2f)", plan.length_m, g.x, g.y, g.yaw);
+}
+
+void NavigationNode::OnPreempt() {
+  if (!active_) return;
+  navigator_->Cancel();
+  Stop();
+  server_->setPreempted();
+}
+
+void NavigationNode::Stop() {
+  if (active_) cmd_pub_.publish(geometry_msgs::Twist());
+  active_ = false;
+}
+
+void NavigationNode::PublishPlan(const ros::Time& stamp) {
+  std_msgs::Header header;
+  header.stamp = stamp;
+  header.frame_id = map_frame_;
+  plan_pub_.publish(PathToRos(navigator_->CurrentPlan().path, header));
+}
+
+void NavigationNode::StepNavigator(const ros::Time& stamp) {
+  if (!active_ || !server_->isActive()) return;
+  stand_in_line::navigation::NavigatorInput in;
+  in.time = stamp.toSec();
+  in.pose = estimate_.pose;
+  in.readings = ranges_->Readings();
+  in.base_blocked = base_blocked_;
+  const stand_in_line::navigation::NavigatorOutput out = navigator_->Step(in);
+  if (out.replanned) {
+    PublishPlan(stamp);
+    ROS_INFO("navigation: re-planned%s%s", out.message.empty() ? "" : ": ", out.message.c_str());
+  }
+  if (out.arrived || navigator_->State() == NavState::kArrived) {
+    Stop();
+    server_->setSucceeded(move_base_msgs::MoveBaseResult(), "arrived");
+    return;
+  }
+  if (out.failed || navigator_->State() == NavState::kFailed) {
+    Stop();
+    ROS_WARN("navigation: goal failed: %s", out.message.c_str());
+    server_->setAborted(move_base_msgs::MoveBaseResult(), out.message);
+    return;
+  }
+  geometry_msgs::Twist twist;
+  twist.linear.x = out.velocity.v;
+  twist.angular.z = out.velocity.w;
+  cmd_pub_.publish(twist);
+  move_base_msgs::MoveBaseFeedback feedback;
+  feedback.base_position.header.stamp = stamp;
+  feedback.base_position.header.frame_id = map_frame_;
+  feedback.base_position.pose = ToRos(estimate_.pose);
+  server_->publishFeedback(feedback);
+}
+
+}  // namespace stand_in_line_ros

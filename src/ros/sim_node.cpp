@@ -1,0 +1,389 @@
+#include "stand_in_line/ros/sim_node.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/Range.h>
+#include <tf2/LinearMath/Quaternion.h>
+
+#include "stand_in_line/ros/conversions.h"
+#include "stand_in_line/ros/node.h"
+#include "stand_in_line/sim/trial.h"  // FindPackageRoot
+
+namespace stand_in_line_ros {
+namespace {
+
+namespace fs = std::filesystem;
+using stand_in_line::OptionError;
+using stand_in_line::OptionReader;
+using stand_in_line::sim::RobotModel;
+using stand_in_line::sim::SimPerson;
+using stand_in_line::sim::Simulation;
+
+geometry_msgs::Quaternion Yaw(double yaw) {
+  tf2::Quaternion q;
+  q.setRPY(0, 0, yaw);
+  geometry_msgs::Quaternion m;
+  m.x = q.x();
+  m.y = q.y();
+  m.z = q.z();
+  m.w = q.w();
+  return m;
+}
+
+std_msgs::Header Header(const ros::Time& stamp, const std::string& frame) {
+  std_msgs::Header h;
+  h.stamp = stamp;
+  h.frame_id = frame;
+  return h;
+}
+
+}  // namespace
+
+visualization_msgs::MarkerArray SimPeopleMarkers(const Simulation& sim, const ros::Time& stamp) {
+  visualization_msgs::MarkerArray array;
+  visualization_msgs::Marker clear;
+  clear.header = Header(stamp, "map");
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  array.markers.push_back(clear);
+  const std::vector<SimPerson>& people = sim.People();
+  for (size_t i = 0; i < people.size(); ++i) {
+    const SimPerson& p = people[i];
+    if (p.role == SimPerson::Role::kLeft) continue;
+    const bool in_line = p.role == SimPerson::Role::kInLine;
+    visualization_msgs::Marker body;
+    body.header = Header(stamp, "map");
+    body.ns = "body";
+    body.id = static_cast<int>(i);
+    body.type = visualization_msgs::Marker::CYLINDER;
+    body.action = visualization_msgs::Marker::ADD;
+    body.pose.position.x = p.spec.x;
+    body.pose.position.y = p.spec.y;
+    body.pose.position.z = 0.5 * p.spec.height_m;
+    body.pose.orientation = Yaw(p.spec.facing);
+    body.scale.x = 0.3 * p.spec.girth;   // depth [m]
+    body.scale.y = 0.45 * p.spec.girth;  // shoulder width [m]
+    body.scale.z = p.spec.height_m;
+    body.color.r = in_line ? 0.1F : 0.6F;
+    body.color.g = in_line ? 0.7F : 0.6F;
+    body.color.b = in_line ? 0.2F : 0.6F;
+    body.color.a = 0.8F;
+    array.markers.push_back(body);
+    visualization_msgs::Marker arrow = body;
+    arrow.ns = "facing";
+    arrow.type = visualization_msgs::Marker::ARROW;
+    arrow.pose.position.z = 1.2;
+    arrow.scale.x = 0.5;
+    arrow.scale.y = 0.05;
+    arrow.scale.z = 0.05;
+    arrow.color.a = 1.0F;
+    array.markers.push_back(arrow);
+  }
+  return array;
+}
+
+SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
+  NodeParams params(private_nh);
+  const std::string scenario_path = params.Require<std::string>("scenario");
+  std::string config_path = params.ConfigPath();
+  std::string root = stand_in_line::sim::FindPackageRoot(fs::path(scenario_path).parent_path());
+  if (root.empty() && !config_path.empty()) {
+    root = stand_in_line::sim::FindPackageRoot(fs::path(config_path).parent_path());
+  }
+  if (root.empty()) {
+    throw OptionError("no package root (a folder with package.xml) above ~scenario " +
+                      scenario_path + " or ~config");
+  }
+  if (config_path.empty()) config_path = (fs::path(root) / "config/sim.yaml").string();
+  const stand_in_line::sim::Scenario scenario = stand_in_line::sim::Scenario::Load(scenario_path);
+  int seed = params.Get<int>("seed", -1);
+  if (seed < 0) seed = static_cast<int>(scenario.seed);
+  realtime_factor_ = params.Get<double>("realtime_factor", 1.0);
+  const double step_override = params.Get<double>("step_s", 0.0);
+  const double camera_rate_hz = params.Get<double>("camera_rate_hz", 1.25);
+  holder_view_tilt_rad_ = params.Get<double>("holder_view_tilt_rad", 0.8);
+  cmd_timeout_s_ = params.Get<double>("cmd_timeout_s", 0.5);
+  people_period_s_ = params.Get<double>("people_period_s", 0.5);
+  pan_joint_ = params.Get<std::string>("pan_joint", "pan_joint");
+  tilt_joint_ = params.Get<std::string>("tilt_joint", "tilt_joint");
+  params.Finish();
+  if (!(realtime_factor_ >= 0) || !std::isfinite(realtime_factor_)) {
+    throw OptionError("~realtime_factor: must be >= 0 (0 = as fast as possible)");
+  }
+  if (!(step_override >= 0) || step_override > 1.0) throw OptionError("~step_s: must be in (0, 1]");
+  if (!(camera_rate_hz > 0) || camera_rate_hz > 100) {
+    throw OptionError("~camera_rate_hz: must be in (0, 100]");
+  }
+  if (!(cmd_timeout_s_ > 0)) throw OptionError("~cmd_timeout_s: must be > 0");
+  if (!(people_period_s_ > 0)) throw OptionError("~people_period_s: must be > 0");
+  camera_period_s_ = 1.0 / camera_rate_hz;
+
+  // config/sim.yaml's sections for the world; its `robot` section (the headless trials'
+  // robot-side loop) is validated but not used here: the robot's nodes are that loop.
+  OptionReader reader = OptionReader::FromFile(config_path);
+  OptionReader s = reader.Child("simulation");
+  stand_in_line::sim::SimulationOptions options = stand_in_line::sim::SimulationOptions::Load(s);
+  OptionReader c = reader.Child("crowd");
+  const stand_in_line::sim::CrowdOptions crowd = stand_in_line::sim::CrowdOptions::Load(c);
+  OptionReader b = reader.Child("base");
+  const stand_in_line::sim::BaseMotionOptions base = stand_in_line::sim::BaseMotionOptions::Load(b);
+  OptionReader l = reader.Child("robot");
+  (void)stand_in_line::sim::RobotLoopOptions::Load(l);
+  reader.Finish();
+  if (step_override > 0) {
+    options.control_period_s = step_override;
+    options.Validate();
+  }
+  const fs::path r(root);
+  robot_ = std::make_shared<const RobotModel>(RobotModel::Load(
+      (r / "urdf/xavier.urdf").string(), (r / "urdf/xavier_sensors.yaml").string()));
+  const auto space =
+      stand_in_line::social::PersonalSpace::Load((r / "data/personal_space.yaml").string());
+  sim_ = std::make_unique<Simulation>(scenario, *robot_, options, crowd, base, space,
+                                      static_cast<std::uint64_t>(seed));
+
+  clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 10);
+  scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 10);
+  bump_pub_ = nh.advertise<std_msgs::Bool>("bump", 10);
+  for (size_t i = 0; i < robot_->Sonars().size(); ++i) {
+    sonar_pubs_.push_back(nh.advertise<sensor_msgs::Range>("sonar/" + std::to_string(i), 10));
+  }
+  left_pub_ = nh.advertise<sensor_msgs::Image>("stereo/left/image_rect", 2);
+  right_pub_ = nh.advertise<sensor_msgs::Image>("stereo/right/image_rect", 2);
+  left_info_pub_ = nh.advertise<sensor_msgs::CameraInfo>("stereo/left/camera_info", 2);
+  right_info_pub_ = nh.advertise<sensor_msgs::CameraInfo>("stereo/right/camera_info", 2);
+  holder_pub_ = nh.advertise<sensor_msgs::Image>("cup_holder/image_raw", 2);
+  answer_pub_ = nh.advertise<std_msgs::String>("speech/answer", 10);
+  cup_pub_ = nh.advertise<std_msgs::Bool>("sim/cup_in_holder", 1, true);
+  people_pub_ = nh.advertise<visualization_msgs::MarkerArray>("sim/people", 2);
+  std_msgs::Bool cup;
+  cup.data = false;
+  cup_pub_.publish(cup);
+
+  cmd_sub_ = nh.subscribe("base/cmd_vel", 10, &SimNode::OnCmdVel, this);
+  joints_sub_ = nh.subscribe("joint_states", 10, &SimNode::OnJointStates, this);
+  say_sub_ = nh.subscribe("speech/say", 10, &SimNode::OnSay, this);
+  enable_sub_ = nh.subscribe("stereo/enable", 1, &SimNode::OnEnable, this);
+  line_sub_ = nh.subscribe("line_state", 10, &SimNode::OnLineState, this);
+
+  ROS_INFO("sim: %s, seed %d, %zu people, step %.3f s, real-time factor %.2f%s",
+           scenario_path.c_str(), seed, sim_->People().size(), sim_->ControlPeriod(),
+           realtime_factor_, realtime_factor_ == 0 ? " (as fast as possible)" : "");
+  thread_ = std::thread([this] { Run(); });
+}
+
+SimNode::~SimNode() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+void SimNode::OnCmdVel(const geometry_msgs::Twist& twist) {
+  if (!std::isfinite(twist.linear.x) || !std::isfinite(twist.angular.z)) {
+    ROS_ERROR("sim: base/cmd_vel (%g, %g) is not finite; ignored", twist.linear.x, twist.angular.z);
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  inbox_.v = twist.linear.x;
+  inbox_.w = twist.angular.z;
+  inbox_.cmd_time = now_;
+}
+
+void SimNode::OnJointStates(const sensor_msgs::JointState& joints) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (size_t i = 0; i < joints.name.size() && i < joints.position.size(); ++i) {
+    if (!std::isfinite(joints.position[i])) continue;
+    if (joints.name[i] == pan_joint_) inbox_.pan = joints.position[i];
+    if (joints.name[i] == tilt_joint_) inbox_.tilt = joints.position[i];
+  }
+}
+
+void SimNode::OnSay(const std_msgs::String& text) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  inbox_.said.push_back(text.data);
+}
+
+void SimNode::OnEnable(const std_msgs::Bool& enable) { stereo_enabled_ = enable.data; }
+
+void SimNode::OnLineState(const stand_in_line::LineState& state) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const int place = std::max(-1, static_cast<int>(state.robot_place));
+  if (inbox_.line_place && *inbox_.line_place == place) return;
+  inbox_.line_place = place;
+  inbox_.line_state_new = true;
+}
+
+void SimNode::ApplyInbox() {
+  Inbox in;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    in = inbox_;
+    inbox_.said.clear();
+    inbox_.line_state_new = false;
+  }
+  if (sim_->Time() - in.cmd_time <= cmd_timeout_s_) {
+    sim_->Command(in.v, in.w);
+  } else {
+    sim_->Command(0, 0);
+  }
+  if (in.pan || in.tilt) {
+    sim_->CommandPanTilt(in.pan.value_or(sim_->Pan()), in.tilt.value_or(sim_->Tilt()));
+  }
+  for (const std::string& text : in.said) sim_->Say(text);
+  if (in.line_state_new && in.line_place) {
+    if (*in.line_place < 0) {
+      sim_->SetRobotInLine(std::nullopt, 0);
+    } else if (!sim_->RobotLine()) {
+      // The line the robot stands in: the service point nearest to it.
+      const stand_in_line::sim::RobotPose p = sim_->TruePose();
+      const auto& points = sim_->scenario().service_points;
+      int best = 0;
+      for (int i = 1; i < static_cast<int>(points.size()); ++i) {
+        if (std::hypot(points[i].pose.x - p.x, points[i].pose.y - p.y) <
+            std::hypot(points[best].pose.x - p.x, points[best].pose.y - p.y)) {
+          best = i;
+        }
+      }
+      sim_->SetRobotInLine(best, *in.line_place);
+    }
+  }
+}
+
+void SimNode::Run() {
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point wall0 = Clock::now();
+  double sim0 = sim_->Time();
+  while (!stop_ && ros::ok()) {
+    try {
+      ApplyInbox();
+      sim_->Step();
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        now_ = sim_->Time();
+      }
+      PublishStep();
+      PublishCameras();
+    } catch (const std::exception& e) {
+      ROS_ERROR("sim: step at t = %.1f s: %s", sim_->Time(), e.what());
+    }
+    if (realtime_factor_ > 0) {
+      const auto due =
+          wall0 + std::chrono::duration_cast<Clock::duration>(
+                      std::chrono::duration<double>((sim_->Time() - sim0) / realtime_factor_));
+      const auto now = Clock::now();
+      if (due > now) {
+        std::this_thread::sleep_until(due);
+      } else if (now - due > std::chrono::seconds(1)) {
+        wall0 = now;  // more than a second behind: do not race to catch up
+        sim0 = sim_->Time();
+      }
+    }
+  }
+}
+
+void SimNode::PublishStep() {
+  const ros::Time stamp(sim_->Time());
+  rosgraph_msgs::Clock clock;
+  clock.clock = stamp;
+  clock_pub_.publish(clock);
+
+  const stand_in_line::sim::RobotPose o = sim_->Odometry();
+  const stand_in_line::sim::Velocity v = sim_->BaseVelocity();
+  nav_msgs::Odometry odom;
+  odom.header = Header(stamp, "odom");
+  odom.child_frame_id = "base_link";
+  odom.pose.pose.position.x = o.x;
+  odom.pose.pose.position.y = o.y;
+  odom.pose.pose.orientation = Yaw(o.yaw);
+  odom.twist.twist.linear.x = v.v;
+  odom.twist.twist.angular.z = v.w;
+  odom_pub_.publish(odom);
+  geometry_msgs::TransformStamped t;
+  t.header = odom.header;
+  t.child_frame_id = "base_link";
+  t.transform.translation.x = o.x;
+  t.transform.translation.y = o.y;
+  t.transform.rotation = odom.pose.pose.orientation;
+  tf_.sendTransform(t);
+
+  const stand_in_line::sim::LaserScan& laser = sim_->Laser();
+  sensor_msgs::LaserScan scan;
+  scan.header = Header(stamp, robot_->Laser().link);
+  scan.angle_min = static_cast<float>(laser.angle_min);
+  scan.angle_increment = static_cast<float>(laser.angle_increment);
+  scan.angle_max = static_cast<float>(laser.angle_min +
+                                      laser.angle_increment *
+                                          (laser.ranges.empty() ? 0.0 : laser.ranges.size() - 1.0));
+  scan.scan_time = static_cast<float>(sim_->ControlPeriod());
+  scan.range_min = 0.0F;
+  scan.range_max = static_cast<float>(laser.max_range);
+  for (size_t i = 0; i < laser.ranges.size(); ++i) {
+    const bool hit = i < laser.hit.size() && laser.hit[i];
+    scan.ranges.push_back(hit ? static_cast<float>(laser.ranges[i])
+                              : std::numeric_limits<float>::infinity());
+  }
+  scan_pub_.publish(scan);
+
+  const auto& sonar = robot_->SensorOptions().sonar;
+  const std::vector<double>& ranges = sim_->SonarRanges();
+  for (size_t i = 0; i < sonar_pubs_.size() && i < ranges.size(); ++i) {
+    sensor_msgs::Range range;
+    range.header = Header(stamp, robot_->Sonars()[i].link);
+    range.radiation_type = sensor_msgs::Range::ULTRASOUND;
+    range.field_of_view = static_cast<float>(sonar.cone_deg * M_PI / 180.0);
+    range.min_range = 0.0F;
+    range.max_range = static_cast<float>(sonar.max_range_m);
+    range.range = static_cast<float>(ranges[i]);
+    sonar_pubs_[i].publish(range);
+  }
+  std_msgs::Bool bump;
+  bump.data = sim_->Bumped();
+  bump_pub_.publish(bump);
+
+  const stand_in_line::behavior::Answer answer = sim_->TakeAnswer();
+  if (answer != stand_in_line::behavior::Answer::kNone) {
+    std_msgs::String a;
+    a.data = answer == stand_in_line::behavior::Answer::kYes ? "yes" : "no";
+    answer_pub_.publish(a);
+  }
+  if (sim_->CupInHolder() && !cup_published_) {
+    cup_published_ = true;
+    std_msgs::Bool cup;
+    cup.data = true;
+    cup_pub_.publish(cup);
+  }
+  if (sim_->Time() + 1e-9 >= next_people_) {
+    next_people_ = sim_->Time() + people_period_s_;
+    if (people_pub_.getNumSubscribers() > 0) people_pub_.publish(SimPeopleMarkers(*sim_, stamp));
+  }
+}
+
+void SimNode::PublishCameras() {
+  if (sim_->Time() + 1e-9 < next_camera_) return;
+  next_camera_ = sim_->Time() + camera_period_s_;
+  const ros::Time stamp(sim_->Time());
+  const bool stereo_wanted = left_pub_.getNumSubscribers() > 0 ||
+                             right_pub_.getNumSubscribers() > 0 ||
+                             left_info_pub_.getNumSubscribers() > 0;
+  if (stereo_enabled_ && stereo_wanted) {
+    const Simulation::StereoFrame frame = sim_->RenderStereo();
+    left_pub_.publish(ToRos(frame.images.left, Header(stamp, "camera_left")));
+    right_pub_.publish(ToRos(frame.images.right, Header(stamp, "camera_right")));
+    left_info_pub_.publish(ToRos(frame.calibration.LeftInfo(), Header(stamp, "camera_left")));
+    right_info_pub_.publish(ToRos(frame.calibration.RightInfo(), Header(stamp, "camera_right")));
+  }
+  if (sim_->Tilt() >= holder_view_tilt_rad_ && holder_pub_.getNumSubscribers() > 0) {
+    holder_pub_.publish(ToRos(sim_->RenderHolderView(), Header(stamp, "camera_left")));
+  }
+}
+
+}  // namespace stand_in_line_ros

@@ -1,0 +1,95 @@
+// Node-interface test of navigation (issue 6) in the simulated empty foyer: the map comes
+// latched, map -> odom is on tf, a move_base goal 1 m ahead of the start is reached (the action
+// succeeds and the estimate and odometry agree it is there), with a plan on `plan`. Run by
+// test/ros/navigation.test (data/scenarios/empty.yaml: start (31.0, 6.2, 0), free to the east).
+
+#include <cmath>
+#include <optional>
+
+#include <actionlib/client/simple_action_client.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <gtest/gtest.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "rostest_util.h"
+
+namespace stand_in_line_ros {
+namespace {
+
+using testing::SpinUntil;
+
+TEST(Navigation, MapTfAndAMoveBaseGoal) {
+  ros::NodeHandle nh;
+  std::optional<nav_msgs::OccupancyGrid> map;
+  std::optional<nav_msgs::Odometry> odom;
+  std::optional<geometry_msgs::PoseWithCovarianceStamped> pose;
+  std::optional<nav_msgs::Path> plan;
+  auto map_sub = nh.subscribe<nav_msgs::OccupancyGrid>(
+      "map", 1, [&](const nav_msgs::OccupancyGridConstPtr& m) { map = *m; });
+  auto odom_sub = nh.subscribe<nav_msgs::Odometry>(
+      "odom", 1, [&](const nav_msgs::OdometryConstPtr& m) { odom = *m; });
+  auto pose_sub = nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
+      "amcl_pose", 1,
+      [&](const geometry_msgs::PoseWithCovarianceStampedConstPtr& m) { pose = *m; });
+  auto plan_sub =
+      nh.subscribe<nav_msgs::Path>("plan", 1, [&](const nav_msgs::PathConstPtr& m) { plan = *m; });
+  tf2_ros::Buffer tf;
+  tf2_ros::TransformListener listener(tf);
+
+  ASSERT_TRUE(SpinUntil([&] { return map && odom && pose; }, 30.0))
+      << "map " << map.has_value() << " odom " << odom.has_value() << " amcl_pose "
+      << pose.has_value();
+  // data/maps/foyer.yaml: 800 x 440 cells of 5 cm from (-1, -1).
+  EXPECT_EQ(map->header.frame_id, "map");
+  EXPECT_EQ(map->info.width, 800u);
+  EXPECT_EQ(map->info.height, 440u);
+  EXPECT_NEAR(map->info.resolution, 0.05, 1e-6);
+  EXPECT_NEAR(map->info.origin.position.x, -1.0, 1e-9);
+  EXPECT_NEAR(pose->pose.pose.position.x, 31.0, 0.2);  // the scenario's robot.start
+  EXPECT_NEAR(pose->pose.pose.position.y, 6.2, 0.2);
+  ASSERT_TRUE(SpinUntil([&] { return tf.canTransform("map", "odom", ros::Time(0)); }, 10.0))
+      << "no map -> odom";
+  ASSERT_TRUE(SpinUntil([&] { return tf.canTransform("map", "base_link", ros::Time(0)); }, 10.0));
+
+  actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction> client("move_base", true);
+  ASSERT_TRUE(client.waitForServer(ros::Duration(20.0)));
+  move_base_msgs::MoveBaseGoal goal;
+  goal.target_pose.header.frame_id = "map";
+  goal.target_pose.header.stamp = ros::Time::now();
+  goal.target_pose.pose.position.x = 32.0;
+  goal.target_pose.pose.position.y = 6.0;
+  goal.target_pose.pose.orientation.w = 1.0;
+  client.sendGoal(goal);
+  // ~1 m at <= 0.2 m/s, slowing on approach: ~10 s of sim time, ~4 s of wall time at 3x.
+  ASSERT_TRUE(client.waitForResult(ros::Duration(40.0))) << "no result in 40 s of sim time";
+  EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client.getState().toString() << ": " << client.getState().getText();
+  // The action client spins its own queue: take in what came on the others meanwhile.
+  odom.reset();
+  pose.reset();
+  ASSERT_TRUE(SpinUntil([&] { return plan && odom && pose; }, 5.0));
+  EXPECT_FALSE(plan->poses.empty());
+  EXPECT_EQ(plan->header.frame_id, "map");
+  // The estimate is at the goal (the path follower's tolerance) and the odometry agrees that
+  // the base moved ~1 m.
+  EXPECT_NEAR(pose->pose.pose.position.x, 32.0, 0.2);
+  EXPECT_NEAR(pose->pose.pose.position.y, 6.0, 0.2);
+  EXPECT_NEAR(std::hypot(odom->pose.pose.position.x - 32.0, odom->pose.pose.position.y - 6.0), 0.0,
+              0.3);
+}
+
+}  // namespace
+}  // namespace stand_in_line_ros
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "navigation_rostest");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}

@@ -1,0 +1,188 @@
+// Node-interface test of sim (issue 6): /clock advances, odometry, laser, the sonar ring, bump
+// and the stereo pair come on their topics in the URDF's frames, base/cmd_vel moves the base, a
+// non-finite Twist is logged and ignored, and a scenario with a misspelled key stops the node
+// with one logged line. Run by test/ros/sim.test (the empty foyer: the robot at (31.0, 6.2),
+// facing east, nothing within 4 m ahead).
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+
+#include <geometry_msgs/Twist.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/Range.h>
+#include <std_msgs/Bool.h>
+
+#include "rostest_util.h"
+
+namespace stand_in_line_ros {
+namespace {
+
+using testing::SpinUntil;
+
+constexpr char kNode[] = "/sim";
+
+class SimTest : public ::testing::Test {
+ protected:
+  SimTest() : log_(nh_) {
+    clock_sub_ = nh_.subscribe<rosgraph_msgs::Clock>(
+        "/clock", 10, [this](const rosgraph_msgs::ClockConstPtr& m) { clock_ = *m; });
+    odom_sub_ = nh_.subscribe<nav_msgs::Odometry>(
+        "odom", 10, [this](const nav_msgs::OdometryConstPtr& m) { odom_ = *m; });
+    scan_sub_ = nh_.subscribe<sensor_msgs::LaserScan>(
+        "scan", 10, [this](const sensor_msgs::LaserScanConstPtr& m) { scan_ = *m; });
+    bump_sub_ = nh_.subscribe<std_msgs::Bool>(
+        "bump", 10, [this](const std_msgs::BoolConstPtr& m) { bump_ = *m; });
+    for (int i = 0; i < 24; ++i) {
+      sonar_subs_.push_back(nh_.subscribe<sensor_msgs::Range>(
+          "sonar/" + std::to_string(i), 10,
+          [this, i](const sensor_msgs::RangeConstPtr& m) { sonar_[i] = *m; }));
+    }
+    left_sub_ = nh_.subscribe<sensor_msgs::Image>(
+        "stereo/left/image_rect", 2, [this](const sensor_msgs::ImageConstPtr& m) { left_ = *m; });
+    info_sub_ = nh_.subscribe<sensor_msgs::CameraInfo>(
+        "stereo/right/camera_info", 2,
+        [this](const sensor_msgs::CameraInfoConstPtr& m) { right_info_ = *m; });
+    cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("base/cmd_vel", 10);
+  }
+
+  // Publishes `twist` at 10 Hz of sim time for `duration` [s] of sim time.
+  void Drive(double v, double w, double duration) {
+    geometry_msgs::Twist twist;
+    twist.linear.x = v;
+    twist.angular.z = w;
+    const ros::Time end = ros::Time::now() + ros::Duration(duration);
+    while (ros::ok() && ros::Time::now() < end) {
+      cmd_pub_.publish(twist);
+      SpinUntil([] { return false; }, 0.05);
+    }
+  }
+
+  ros::NodeHandle nh_;
+  testing::LogRecorder log_;
+  std::optional<rosgraph_msgs::Clock> clock_;
+  std::optional<nav_msgs::Odometry> odom_;
+  std::optional<sensor_msgs::LaserScan> scan_;
+  std::optional<std_msgs::Bool> bump_;
+  std::map<int, sensor_msgs::Range> sonar_;
+  std::optional<sensor_msgs::Image> left_;
+  std::optional<sensor_msgs::CameraInfo> right_info_;
+  ros::Subscriber clock_sub_, odom_sub_, scan_sub_, bump_sub_, left_sub_, info_sub_;
+  std::vector<ros::Subscriber> sonar_subs_;
+  ros::Publisher cmd_pub_;
+};
+
+TEST_F(SimTest, PublishesClockAndSensors) {
+  ASSERT_TRUE(SpinUntil(
+      [this] {
+        return clock_ && odom_ && scan_ && bump_ && sonar_.size() == 24u && left_ && right_info_;
+      },
+      30.0))
+      << "clock " << clock_.has_value() << " odom " << odom_.has_value() << " scan "
+      << scan_.has_value() << " bump " << bump_.has_value() << " sonars " << sonar_.size()
+      << " left " << left_.has_value() << " camera_info " << right_info_.has_value();
+  const ros::Time t0 = clock_->clock;
+  ASSERT_TRUE(SpinUntil([&] { return clock_->clock.toSec() > t0.toSec() + 1.0; }, 10.0))
+      << "/clock does not advance";
+
+  EXPECT_EQ(odom_->header.frame_id, "odom");
+  EXPECT_EQ(odom_->child_frame_id, "base_link");
+  EXPECT_NEAR(odom_->pose.pose.position.x, 31.0, 0.05);  // odometry starts at the start pose
+  EXPECT_NEAR(odom_->pose.pose.position.y, 6.2, 0.05);
+
+  // The URDF's laser strip: 61 beams over 30 deg; the foyer east of the robot is empty to 4 m.
+  EXPECT_EQ(scan_->header.frame_id, "laser");
+  EXPECT_EQ(scan_->ranges.size(), 61u);
+  EXPECT_NEAR(scan_->angle_max - scan_->angle_min, 30.0 * M_PI / 180.0, 1e-4);
+  EXPECT_FALSE(std::isfinite(scan_->ranges[30])) << scan_->ranges[30];
+
+  for (const auto& [i, range] : sonar_) {
+    EXPECT_EQ(range.header.frame_id, "sonar_" + std::to_string(i));
+    EXPECT_EQ(range.radiation_type, sensor_msgs::Range::ULTRASOUND);
+    EXPECT_GT(range.range, 0.0F);
+    EXPECT_LE(range.range, range.max_range);
+  }
+  // The north wall is 0.8 m from the base's centre: some sonar facing north hears it.
+  double nearest = 1e9;
+  for (const auto& [i, range] : sonar_) nearest = std::min(nearest, double{range.range});
+  EXPECT_LT(nearest, 1.0);
+  EXPECT_FALSE(bump_->data);
+
+  EXPECT_EQ(left_->encoding, "mono8");
+  EXPECT_EQ(left_->width, 320u);
+  EXPECT_EQ(left_->height, 240u);
+  EXPECT_EQ(left_->header.frame_id, "camera_left");
+  EXPECT_LT(right_info_->P[3], 0.0);  // Tx = -fx * baseline
+}
+
+TEST_F(SimTest, BaseMovesOnCmdVelAndIgnoresNan) {
+  ASSERT_TRUE(SpinUntil([this] { return odom_ && cmd_pub_.getNumSubscribers() > 0; }, 30.0));
+  const double x0 = odom_->pose.pose.position.x;
+  Drive(0.15, 0.0, 3.0);
+  // ~0.45 m less the acceleration ramp (0.5 m/s^2: 0.02 m) and odometry noise.
+  EXPECT_GT(odom_->pose.pose.position.x - x0, 0.3);
+  EXPECT_LT(odom_->pose.pose.position.x - x0, 0.55);
+
+  geometry_msgs::Twist bad;
+  bad.linear.x = std::numeric_limits<double>::quiet_NaN();
+  cmd_pub_.publish(bad);
+  EXPECT_TRUE(SpinUntil(
+      [this] { return log_.Count(kNode, rosgraph_msgs::Log::ERROR, "not finite") > 0; }, 10.0))
+      << "no error for the NaN Twist";
+  EXPECT_TRUE(testing::NodeAlive(kNode));
+  // Without commands the base stops within the command timeout.
+  SpinUntil([] { return false; }, 1.5);
+  const double x1 = odom_->pose.pose.position.x;
+  SpinUntil([] { return false; }, 1.0);
+  EXPECT_NEAR(odom_->pose.pose.position.x, x1, 0.01);
+  EXPECT_TRUE(std::isfinite(odom_->pose.pose.position.x));
+}
+
+// The same binary with a scenario that has a misspelled key exits non-zero after one FATAL line
+// naming the key.
+TEST_F(SimTest, UnknownScenarioKeyStopsTheNode) {
+  std::string bad;
+  ASSERT_TRUE(ros::NodeHandle("~").getParam("bad_scenario", bad));
+  // The node's binary sits beside this test's (catkin's devel/lib/stand_in_line).
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
+  const std::string sim = (self.parent_path() / "sim").string();
+  const std::string command =
+      sim + " __name:=sim_bad __ns:=/bad _scenario:=" + bad + " 2>&1 < /dev/null";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[512];
+  while (fgets(buffer, sizeof(buffer), pipe) != nullptr) output += buffer;
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status)) << output;
+  EXPECT_NE(WEXITSTATUS(status), 0) << output;
+  int fatal = 0;
+  for (size_t at = output.find("FATAL"); at != std::string::npos;
+       at = output.find("FATAL", at + 1)) {
+    ++fatal;
+  }
+  EXPECT_EQ(fatal, 1) << output;
+  EXPECT_NE(output.find("people_in_lin"), std::string::npos) << output;
+}
+
+}  // namespace
+}  // namespace stand_in_line_ros
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "sim_rostest");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
