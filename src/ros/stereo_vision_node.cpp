@@ -115,6 +115,11 @@ StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_n
   NodeParams params(private_nh_);
   options_ = LoadOptions<PerceptionOptions>(params.ConfigPath());
   frame_id_ = params.Get<std::string>("frame_id", "base_link");
+  camera_frame_ = params.Get<std::string>("camera_frame", "");
+  if (!camera_frame_.empty()) {
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_);
+  }
   mount_.height_m = params.Get("camera_height", mount_.height_m);
   if (!(mount_.height_m > 0.0 && mount_.height_m < 5.0)) {
     throw stand_in_line::OptionError(private_nh_.resolveName("camera_height") +
@@ -217,6 +222,7 @@ void StereoVisionNode::OnPair(const sensor_msgs::ImageConstPtr& left,
   const double start = MonotonicSeconds();
   stand_in_line::perception::DetectionResult result;
   PersonErrorModel model = error_model_;
+  double camera_x = 0.0, camera_y = 0.0;  // [m] the floor under the camera, in frame_id_
   try {
     const auto calibration = CalibrationFromRos(*left_info, *right_info);
     const cv::Mat l = GreyFromRos(*left);
@@ -230,11 +236,19 @@ void StereoVisionNode::OnPair(const sensor_msgs::ImageConstPtr& left,
     }
     model.fx = calibration.fx;
     model.baseline = calibration.baseline;
+    stand_in_line::perception::CameraMount mount = mount_;
+    if (tf_buffer_) {
+      const geometry_msgs::TransformStamped t = tf_buffer_->lookupTransform(
+          frame_id_, camera_frame_, left->header.stamp, ros::Duration(0.2));
+      camera_x = t.transform.translation.x;
+      camera_y = t.transform.translation.y;
+      mount.height_m = t.transform.translation.z;
+    }
     const std::lock_guard<std::mutex> lock(mutex_);
     model.ellipse_a_m = options_.hough.ellipse_a_m;
     model.ellipse_b_m = options_.hough.ellipse_b_m;
     model.slice_column_m = options_.landmarks.slice_column_m;
-    result = detector_->Detect(l, r, calibration, mount_);
+    result = detector_->Detect(l, r, calibration, mount);
   } catch (const std::exception& e) {
     ROS_ERROR("stereo_vision: dropped the stereo pair of %.3f: %s", left->header.stamp.toSec(),
               e.what());
@@ -242,7 +256,18 @@ void StereoVisionNode::OnPair(const sensor_msgs::ImageConstPtr& left,
   }
   std_msgs::Header header = left->header;
   header.frame_id = frame_id_;
-  people_pub_.publish(ToRos(result.people, header, model));
+  // The error model's bearings are the camera's: convert first, then move into frame_id_.
+  stand_in_line::PersonArray people = ToRos(result.people, header, model);
+  for (stand_in_line::Person& p : people.people) {
+    p.position.x += camera_x;
+    p.position.y += camera_y;
+    p.head.x += camera_x;
+    p.head.y += camera_y;
+  }
+  people_pub_.publish(people);
+  for (DetectedPerson& p : result.people) {
+    p = stand_in_line::perception::Transformed(p, camera_x, camera_y, 0.0);
+  }
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     markers_pub_.publish(PeopleMarkers(result.people, options_.hough, header));

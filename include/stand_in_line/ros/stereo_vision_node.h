@@ -16,7 +16,13 @@
 //   ~config           perception YAML (config/perception.yaml's keys); default: built-in defaults
 //   ~frame_id         frame of the people (default "base_link"; the detector's frame is the floor
 //                     under the left camera, x forward: see perception/camera.h)
-//   ~camera_height    [m] optical centre above the floor (default 1.4)
+//   ~camera_frame     the left camera's tf frame (default "": none). When set, the camera's pose
+//                     in ~frame_id at the image's stamp (tf, e.g. robot_state_publisher's
+//                     base_link -> camera_left) gives the camera height, and the people are moved
+//                     from the floor under the camera into ~frame_id by its x, y (as the trials
+//                     do, sim/trial.cpp); a pair without that transform is dropped with an error.
+//                     When unset, ~frame_id is taken to be that floor frame itself.
+//   ~camera_height    [m] optical centre above the floor (default 1.4; unused with ~camera_frame)
 //   ~pan_joint, ~tilt_joint  joint names in joint_states (default "pan_joint", "tilt_joint")
 //   ~sync_queue_size  message_filters queue (default 5)
 //   ~disparity_sigma_px, ~min_position_sigma_m, ~facing_sigma_rad  the error model of
@@ -37,6 +43,8 @@
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 #include <boost/thread/recursive_mutex.hpp>
 
@@ -73,6 +81,9 @@ class StereoVisionNode {
   ros::NodeHandle nh_;
   ros::NodeHandle private_nh_;
   std::string frame_id_;
+  std::string camera_frame_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;  // with ~camera_frame only
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::string pan_joint_;
   std::string tilt_joint_;
   stand_in_line::perception::CameraMount mount_;
