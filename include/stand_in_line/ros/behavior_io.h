@@ -1,0 +1,121 @@
+#pragma once
+
+// The ROS inputs and outputs of the behaviour nodes (stand_in_line and coffee_task), in one
+// class so that both nodes share them: what sim/trial.cpp's Trial::Sense and Trial::Act do over
+// the simulator, done over topics and tf.
+//
+// Subscribes:
+//   people        stand_in_line/PersonArray  detections (stereo_vision), transformed to ~map_frame
+//                 at their stamp with tf2; a detection farther than max_detection_range_m from
+//                 the robot is dropped (as in the trials)
+//   scan, sonar/<i>, bump  the range sensors through RangeInput (ros/range_input.h: the same
+//                 reading as base_control's and navigation's), i = 0 .. ~sonar_count-1
+//   speech/answer std_msgs/String            answers to "are you in line?" ("yes..." / "no...")
+//   speech/done   std_msgs/String            an utterance has been spoken
+//   cup_holder/image_raw  sensor_msgs/Image  (only when constructed with the cup camera)
+// Publishes:
+//   cmd_vel                    geometry_msgs/Twist    the behaviour's velocity, or its motion goal
+//                              driven by navigation::GoToGoal (base_control guards it)
+//   pan_tilt/command           sensor_msgs/JointState pan and tilt targets (URDF: tilt + = down)
+//   speech/say                 std_msgs/String
+//   line_state                 stand_in_line/LineState  the line as the behaviour believes it (map)
+//   line_markers               visualization_msgs/MarkerArray  personal spaces of the people in
+//                              line (ns "space"), the line as a chain from the point of service
+//                              through them to the robot (ns "chain"), the join pose (ns "join")
+//   navigation/hold_localization  std_msgs/Bool (latched) true while the robot is at the line
+//   stereo/enable              std_msgs/Bool (latched) true while the behaviour needs perception
+// tf: ~map_frame -> ~base_frame (the robot's pose), ~base_frame -> each sensor's frame.
+// Parameters (private, read by the constructor; an unknown one is an error in the node):
+//   ~map_frame (default "map"), ~base_frame (default "base_link"), ~sonar_count (default 24),
+//   ~pan_joint, ~tilt_joint (default "pan_joint", "tilt_joint")
+// A message that cannot be used (no transform, bad values) is logged (throttled) and dropped.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <std_msgs/String.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <opencv2/core.hpp>
+
+#include "stand_in_line/PersonArray.h"
+#include "stand_in_line/behavior/stand_in_line.h"
+#include "stand_in_line/navigation/go_to_goal.h"
+#include "stand_in_line/ros/node.h"
+#include "stand_in_line/ros/range_input.h"
+
+namespace stand_in_line_ros {
+
+struct BehaviorIoOptions {
+  stand_in_line::navigation::GoToGoalOptions go_to_goal;
+  double max_detection_range_m = 4.5;  // [m] from the robot (sim/trial.h RobotLoopOptions)
+  bool cup_camera = false;             // subscribe to cup_holder/image_raw
+};
+
+class BehaviorIo {
+ public:
+  // Reads its parameters from `params` (see above) and connects the topics.
+  BehaviorIo(ros::NodeHandle nh, NodeParams* params, BehaviorIoOptions options);
+
+  // This cycle's input at ROS time `now`: the robot's pose (tf map -> base_link, latest), the
+  // people of a detection that arrived since the last call (fresh_detection), the range
+  // readings, an answer that arrived. False (and `why` set) when the robot's pose is unknown.
+  bool Sense(const ros::Time& now, stand_in_line::behavior::StandInLineInput* in, std::string* why);
+  // True when every utterance sent has been reported spoken.
+  bool SpeechDone() const;
+  // The latest cup-holder image (grey), when one arrived since the last call.
+  std::optional<cv::Mat> TakeCupImage();
+
+  // Carries out a behaviour's requests: speech, pan-tilt, and the motion (`velocity`, else the
+  // motion `goal` through GoToGoal from `robot`, else a stop) on cmd_vel unless `drive` is
+  // false (navigation drives). Returns true when GoToGoal reports the goal reached.
+  bool Act(const std::optional<stand_in_line::social::Pose2>& goal,
+           const std::optional<stand_in_line::behavior::Velocity>& velocity,
+           const std::optional<stand_in_line::behavior::PanTilt>& pan_tilt,
+           const std::optional<std::string>& speech, const stand_in_line::social::Pose2& robot,
+           bool drive = true);
+  void Stop();
+  // navigation/hold_localization and stereo/enable (published when they change).
+  void SetPhase(bool at_line, bool perceive);
+  // line_state and line_markers from the behaviour's line (`people` ahead of the robot, from
+  // the head, map frame) at `service`; robot_place: people ahead, -1 = not in line.
+  void PublishLine(const std::vector<stand_in_line::perception::DetectedPerson>& people,
+                   const stand_in_line::behavior::ServicePoint& service, const std::string& state,
+                   const stand_in_line::social::LineModel& model,
+                   const stand_in_line::social::Pose2& robot, int robot_place,
+                   const ros::Time& stamp);
+
+  tf2_ros::Buffer& tf() { return tf_buffer_; }
+  const std::string& map_frame() const { return map_frame_; }
+  const std::string& base_frame() const { return base_frame_; }
+
+ private:
+  void OnPeople(const stand_in_line::PersonArray::ConstPtr& msg);
+  void OnAnswer(const std_msgs::String& msg);
+  void OnDone(const std_msgs::String& msg);
+  void OnCupImage(const sensor_msgs::Image::ConstPtr& msg);
+
+  BehaviorIoOptions options_;
+  std::string map_frame_;
+  std::string base_frame_;
+  std::string pan_joint_;
+  std::string tilt_joint_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  std::unique_ptr<RangeInput> ranges_;
+
+  std::optional<stand_in_line::PersonArray> people_;  // the last detection not yet used
+  stand_in_line::behavior::Answer answer_ = stand_in_line::behavior::Answer::kNone;
+  int speech_pending_ = 0;
+  std::optional<cv::Mat> cup_image_;
+  std::optional<bool> at_line_, perceive_;
+
+  ros::Publisher cmd_pub_, pan_tilt_pub_, say_pub_, line_pub_, markers_pub_, hold_pub_, enable_pub_;
+  ros::Subscriber people_sub_, answer_sub_, done_sub_, cup_sub_;
+};
+
+}  // namespace stand_in_line_ros

@@ -1,0 +1,46 @@
+<launch>
+  <!-- A coffee run on the simulated Xavier (paper §4, Table 2): sim.launch's world and modules,
+       plus the behaviour nodes (stand_in_line, coffee_task), the order (order_coffee, sent at
+       once), and rviz when asked. The launch ends when order_coffee does (required): it prints
+       the errand's steps and exits 0 when the cup was delivered. roslaunch itself returns 0
+       either way (ros_comm #919): scripts/coffee_run.sh returns order_coffee's outcome.
+         roslaunch stand_in_line coffee_run.launch [scenario:=...] [rviz:=true]
+                   [realtime_factor:=1.0] -->
+  <arg name="scenario" default="$(find stand_in_line)/data/scenarios/coffee.yaml"/>
+  <arg name="rviz" default="false"/>
+  <arg name="realtime_factor" default="1.0"/>
+  <arg name="seed" default="-1" doc="-1: the scenario's seed"/>
+  <arg name="order" default="true" doc="run order_coffee (false: send the goal yourself)"/>
+
+  <include file="$(find stand_in_line)/launch/sim.launch">
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="realtime_factor" value="$(arg realtime_factor)"/>
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
+
+  <!-- The detector's frame is the floor under the left camera: stereo_vision moves its people
+       into base_link by the camera's tf (include/stand_in_line/ros/stereo_vision_node.h), so
+       that the behaviour nodes can bring them to map with tf2. -->
+  <param name="stereo_vision/camera_frame" value="camera_left"/>
+
+  <node pkg="stand_in_line" type="coffee_task" name="coffee_task" output="screen">
+    <param name="package_root" value="$(find stand_in_line)"/>
+    <param name="scenario" value="$(arg scenario)"/>
+  </node>
+
+  <!-- The line behaviour on its own (action stand_in_line), idle until given a goal (by hand,
+       e.g. rostopic pub /stand_in_line/goal); the errand runs its own line step, so do not send
+       it one while an errand runs (both would drive cmd_vel). -->
+  <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen">
+    <param name="package_root" value="$(find stand_in_line)"/>
+  </node>
+
+  <node pkg="stand_in_line" type="order_coffee" name="order_coffee" output="screen"
+        required="true" if="$(arg order)">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="auto" value="true"/>
+  </node>
+
+  <node pkg="rviz" type="rviz" name="rviz" if="$(arg rviz)"
+        args="-d $(find stand_in_line)/config/stand_in_line.rviz"/>
+</launch>

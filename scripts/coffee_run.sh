@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# A coffee run over ROS: roslaunch stand_in_line coffee_run.launch, returning order_coffee's
+# outcome. roslaunch itself exits 0 when a required node ends, whatever its exit code (ros_comm
+# issue #919; checked on Debian 12's roslaunch 1.15.15: a required node exiting 1 still gives
+# 0), so this wrapper reads order_coffee's last line instead: exit 0 when it printed
+# "order_coffee: result: delivered", 1 otherwise (not delivered, or it never got that far).
+#
+#   bash scripts/coffee_run.sh [BUILD_DIR] [roslaunch args, e.g. scenario:=... rviz:=true]
+#
+# BUILD_DIR (default build/) holds the catkin devel space (devel/setup.bash), already built (this
+# script does not build). The launch's output goes to the terminal and to
+# BUILD_DIR/logs/coffee_run.log.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
+build="${root}/build"
+if [[ $# -gt 0 && "$1" != *:=* ]]; then
+  build="$(cd "$1" && pwd)"
+  shift
+fi
+if [[ ! -f "${build}/devel/setup.bash" ]]; then
+  echo "coffee_run.sh: no ${build}/devel/setup.bash (build the package first)" >&2
+  exit 1
+fi
+set +u
+# shellcheck disable=SC1091
+source "${build}/devel/setup.bash"
+set -u
+export ROS_HOME="${ROS_HOME:-${build}/ros_home}"
+mkdir -p "${build}/logs" "${ROS_HOME}"
+log="${build}/logs/coffee_run.log"
+start=$(date +%s)
+roslaunch --screen stand_in_line coffee_run.launch "$@" 2>&1 | tee "${log}" || true
+echo "coffee_run.sh: $(($(date +%s) - start)) s wall time"
+if grep -Eq '^order_coffee: result: delivered' "${log}"; then
+  echo "coffee_run.sh: delivered"
+  exit 0
+fi
+echo "coffee_run.sh: not delivered (see ${log})" >&2
+exit 1

@@ -1,0 +1,83 @@
+// A whole coffee run over ROS (test/ros/coffee_run.test): the BuyCoffee goal to the scenario's
+// order place, as order_coffee sends it; the errand must deliver the cup (the action succeeds,
+// the simulator's sim/cup_in_holder is true, the robot's own estimate (tf map -> base_link) is
+// back within 1 m of the order place), passing through Table 2's steps.
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include <actionlib/client/simple_action_client.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+#include <tf2/utils.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "stand_in_line/BuyCoffeeAction.h"
+#include "stand_in_line/sim/scenario.h"
+
+namespace {
+
+using Client = actionlib::SimpleActionClient<stand_in_line::BuyCoffeeAction>;
+
+TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
+  ros::NodeHandle nh;
+  std::string scenario_path;
+  ASSERT_TRUE(ros::NodeHandle("~").getParam("scenario", scenario_path));
+  const stand_in_line::social::Pose2 place =
+      stand_in_line::sim::Scenario::Load(scenario_path).order_at;
+  bool cup = false;
+  ros::Subscriber cup_sub = nh.subscribe<std_msgs::Bool>(
+      "sim/cup_in_holder", 1, [&cup](const std_msgs::BoolConstPtr& b) { cup = b->data; });
+  tf2_ros::Buffer tf;
+  tf2_ros::TransformListener listener(tf);
+  Client client(nh, "buy_coffee", true);
+  ASSERT_TRUE(client.waitForServer(ros::Duration(60.0)));
+
+  stand_in_line::BuyCoffeeGoal goal;
+  goal.deliver_to.header.frame_id = "map";
+  goal.deliver_to.pose.position.x = place.x;
+  goal.deliver_to.pose.position.y = place.y;
+  goal.deliver_to.pose.orientation.z = std::sin(place.yaw / 2);
+  goal.deliver_to.pose.orientation.w = std::cos(place.yaw / 2);
+  std::set<int> steps;
+  std::string log;
+  client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                  [&](const stand_in_line::BuyCoffeeFeedbackConstPtr& f) {
+                    steps.insert(f->step);
+                    log += std::to_string(ros::Time::now().toSec()) + " step " +
+                           std::to_string(f->step) + " " + f->state + ": " + f->detail + "\n";
+                  });
+  const ros::WallTime start = ros::WallTime::now();
+  while (ros::ok() && !client.getState().isDone() &&
+         ros::WallTime::now() - start < ros::WallDuration(270.0)) {
+    ros::WallDuration(0.2).sleep();
+  }
+  ASSERT_TRUE(client.getState().isDone()) << "not done after 270 s wall\n" << log;
+  const auto result = client.getResult();
+  ASSERT_TRUE(result);
+  EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << result->reason << "\n"
+      << log;
+  EXPECT_TRUE(result->success) << result->reason << "\n" << log;
+  ros::WallDuration(0.5).sleep();
+  EXPECT_TRUE(cup) << "sim/cup_in_holder is not true";
+  const geometry_msgs::TransformStamped t = tf.lookupTransform("map", "base_link", ros::Time(0));
+  EXPECT_LT(std::hypot(t.transform.translation.x - place.x, t.transform.translation.y - place.y),
+            1.0);
+  for (int step : {2, 3, 5, 6, 7, 8}) EXPECT_TRUE(steps.count(step)) << step << "\n" << log;
+  std::printf("coffee run: %.0f s wall, %.0f s ROS time\n%s",
+              (ros::WallTime::now() - start).toSec(), ros::Time::now().toSec(), log.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "coffee_run_rostest");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  return RUN_ALL_TESTS();
+}

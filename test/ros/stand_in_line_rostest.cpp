@@ -1,0 +1,169 @@
+// The stand_in_line node's interface (issue 6): test/ros/stand_in_line.test. This test node is
+// the scripted world: it integrates cmd_vel into tf map -> base_link (a kinematic base) and
+// publishes detections with nobody in them; no laser or sonar (~sonar_count 0).
+//   - invalid goals (a NaN, an unknown frame) are rejected with a reason, the node stays up;
+//   - a goal at a line with nobody in it ends at the head: the robot drives to the point of
+//     service and the action succeeds, with feedback, line_state, hold_localization and
+//     stereo/enable on the way.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <string>
+
+#include <actionlib/client/simple_action_client.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include "rostest_util.h"
+#include "stand_in_line/LineState.h"
+#include "stand_in_line/PersonArray.h"
+#include "stand_in_line/StandInLineAction.h"
+
+namespace stand_in_line_ros {
+namespace {
+
+using Client = actionlib::SimpleActionClient<stand_in_line::StandInLineAction>;
+
+// A kinematic base under cmd_vel, its pose as tf map -> base_link, and empty detections.
+class ScriptedWorld {
+ public:
+  explicit ScriptedWorld(ros::NodeHandle& nh)
+      : cmd_sub_(nh.subscribe("cmd_vel", 10, &ScriptedWorld::OnCmd, this)),
+        people_pub_(nh.advertise<stand_in_line::PersonArray>("people", 5)),
+        line_sub_(nh.subscribe("line_state", 10, &ScriptedWorld::OnLine, this)),
+        hold_sub_(nh.subscribe<std_msgs::Bool>(
+            "navigation/hold_localization", 5,
+            [this](const std_msgs::BoolConstPtr& b) { hold_seen |= b->data; })),
+        enable_sub_(nh.subscribe<std_msgs::Bool>(
+            "stereo/enable", 5,
+            [this](const std_msgs::BoolConstPtr& b) { enable_seen |= b->data; })),
+        timer_(nh.createWallTimer(ros::WallDuration(0.05), &ScriptedWorld::OnTimer, this)) {}
+
+  double x = 0, y = 0, yaw = 0;
+  bool hold_seen = false, enable_seen = false;
+  int line_states = 0;
+  bool moved = false;
+
+ private:
+  void OnCmd(const geometry_msgs::Twist& t) {
+    v_ = t.linear.x;
+    w_ = t.angular.z;
+    moved |= std::abs(v_) > 1e-3;
+  }
+  void OnLine(const stand_in_line::LineState& s) {
+    if (s.header.frame_id == "map") ++line_states;
+  }
+  void OnTimer(const ros::WallTimerEvent& /*event*/) {
+    constexpr double kDt = 0.05;
+    // The base: at most 0.3 m/s and 1 rad/s (base_control's job on the robot).
+    const double v = std::clamp(v_, -0.3, 0.3), w = std::clamp(w_, -1.0, 1.0);
+    x += v * std::cos(yaw) * kDt;
+    y += v * std::sin(yaw) * kDt;
+    yaw = std::remainder(yaw + w * kDt, 2 * M_PI);
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = ros::Time::now();
+    t.header.frame_id = "map";
+    t.child_frame_id = "base_link";
+    t.transform.translation.x = x;
+    t.transform.translation.y = y;
+    t.transform.rotation.z = std::sin(yaw / 2);
+    t.transform.rotation.w = std::cos(yaw / 2);
+    tf_.sendTransform(t);
+    if (++ticks_ % 16 == 0) {  // a detection every 0.8 s: nobody there
+      stand_in_line::PersonArray people;
+      people.header.stamp = t.header.stamp;
+      people.header.frame_id = "base_link";
+      people_pub_.publish(people);
+    }
+  }
+
+  double v_ = 0, w_ = 0;
+  int ticks_ = 0;
+  tf2_ros::TransformBroadcaster tf_;
+  ros::Subscriber cmd_sub_;
+  ros::Publisher people_pub_;
+  ros::Subscriber line_sub_, hold_sub_, enable_sub_;
+  ros::WallTimer timer_;
+};
+
+stand_in_line::StandInLineGoal Goal(double x, double y, double direction,
+                                    const std::string& frame = "map") {
+  stand_in_line::StandInLineGoal g;
+  g.service.header.frame_id = frame;
+  g.service.point.x = x;
+  g.service.point.y = y;
+  g.line_direction = direction;
+  return g;
+}
+
+class StandInLineNodeTest : public ::testing::Test {
+ protected:
+  StandInLineNodeTest() : world_(nh_), client_(nh_, "stand_in_line", true) {}
+  void SetUp() override { ASSERT_TRUE(client_.waitForServer(ros::Duration(30.0))); }
+
+  ros::NodeHandle nh_;
+  ScriptedWorld world_;
+  Client client_;
+};
+
+TEST_F(StandInLineNodeTest, InvalidGoalsAreRejectedWithAReasonAndTheNodeStaysUp) {
+  client_.sendGoal(Goal(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0));
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(10.0)));
+  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::REJECTED);
+  ASSERT_TRUE(client_.getResult());
+  EXPECT_FALSE(client_.getResult()->success);
+  EXPECT_NE(client_.getResult()->reason.find("finite"), std::string::npos)
+      << client_.getResult()->reason;
+
+  client_.sendGoal(Goal(1.0, 0.0, 0.0, "nowhere"));
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(10.0)));
+  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::REJECTED);
+  ASSERT_TRUE(client_.getResult());
+  EXPECT_NE(client_.getResult()->reason.find("nowhere"), std::string::npos)
+      << client_.getResult()->reason;
+  EXPECT_TRUE(testing::NodeAlive("/stand_in_line"));
+  EXPECT_FALSE(world_.moved);
+}
+
+TEST_F(StandInLineNodeTest, NobodyInLineTakesTheHeadAndSucceeds) {
+  int feedbacks = 0;
+  std::string last_state;
+  // The point of service 2 m ahead, the line extending to the north (the robot views it from
+  // the west, 1.5 m away).
+  client_.sendGoal(Goal(2.0, 0.0, M_PI / 2), Client::SimpleDoneCallback(),
+                   Client::SimpleActiveCallback(),
+                   [&](const stand_in_line::StandInLineFeedbackConstPtr& f) {
+                     ++feedbacks;
+                     last_state = f->state;
+                   });
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(150.0)));
+  ASSERT_EQ(client_.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client_.getState().getText();
+  ASSERT_TRUE(client_.getResult());
+  EXPECT_TRUE(client_.getResult()->success);
+  EXPECT_NE(client_.getResult()->reason.find("nobody"), std::string::npos)
+      << client_.getResult()->reason;
+  // At the point of service (within the behaviour's head tolerance).
+  EXPECT_LT(std::hypot(world_.x - 2.0, world_.y), 0.3) << world_.x << ", " << world_.y;
+  EXPECT_GE(feedbacks, 3);  // approach, look, take the head, ...
+  EXPECT_GT(world_.line_states, 0);
+  EXPECT_TRUE(world_.hold_seen);
+  EXPECT_TRUE(world_.enable_seen);
+}
+
+}  // namespace
+}  // namespace stand_in_line_ros
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "stand_in_line_rostest");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  return RUN_ALL_TESTS();
+}
