@@ -16,6 +16,8 @@
     <visual>
       <origin xyz="0 0 0.40" rpy="0 0 0"/>
       <geometry><cylinder radius="0.305" length="0.80"/></geometry>
+      <!-- Teal in rviz (config/stand_in_line.rviz; the screenshot test looks for it). -->
+      <material name="xavier_teal"><color rgba="0.0 0.5 0.5 1.0"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0.40" rpy="0 0 0"/>
