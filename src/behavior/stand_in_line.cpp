@@ -422,12 +422,6 @@ void StandInLine::InLine(const StandInLineInput& in, StandInLineOutput* out) {
   }
   if (v > 0 && std::abs(HeadingError(in.robot, &front)) > 0.6) v = 0;
   out->velocity = Velocity{v, FollowTurn(in.robot, &front)};
-  fprintf(stderr,
-          "DBG t=%.1f kind=%d range=%.2f bearing=%.2f route=%zu back=(%.2f,%.2f) "
-          "robot=(%.2f,%.2f,%.2f) herr=%.2f v=%.2f\n",
-          in.time, int(front.kind), front.range, front.bearing ? *front.bearing : 9.0,
-          route_.size(), route_.back().x, route_.back().y, in.robot.x, in.robot.y, in.robot.yaw,
-          HeadingError(in.robot, &front), v);
 }
 
 void StandInLine::AskInLine(const StandInLineInput& in, StandInLineOutput* out) {
