@@ -3,6 +3,7 @@
 
 #include "stand_in_line/ros/conversions.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -211,6 +212,58 @@ TEST(CameraInfoConversion, RoundTripAndCalibration) {
   auto bad = calib.LeftInfo();
   bad.K.pop_back();
   EXPECT_THROW(ToRos(bad, h), std::invalid_argument);
+}
+
+// The map as map_server would serve it: cell (i, j) at data[j * width + i], free 0, occupied 100,
+// unknown -1, with the metadata's resolution and origin.
+TEST(MapConversion, CellsAndGeometryAsMapServer) {
+  using stand_in_line::navigation::CellState;
+  stand_in_line::navigation::OccupancyMap map(4, 3, 0.05, Eigen::Vector3d(-1.0, 2.0, 0.3));
+  map.Set(1, 0, CellState::kOccupied);
+  map.Set(3, 2, CellState::kUnknown);
+  std_msgs::Header header;
+  header.frame_id = "map";
+  const nav_msgs::OccupancyGrid grid = ToRos(map, header);
+  EXPECT_EQ(grid.header.frame_id, "map");
+  EXPECT_EQ(grid.info.width, 4u);
+  EXPECT_EQ(grid.info.height, 3u);
+  EXPECT_FLOAT_EQ(grid.info.resolution, 0.05F);
+  const stand_in_line::navigation::Pose2 origin = FromRos(grid.info.origin);
+  EXPECT_DOUBLE_EQ(origin.x, -1.0);
+  EXPECT_DOUBLE_EQ(origin.y, 2.0);
+  EXPECT_NEAR(origin.yaw, 0.3, 1e-12);
+  ASSERT_EQ(grid.data.size(), 12u);
+  EXPECT_EQ(grid.data[1], 100);
+  EXPECT_EQ(grid.data[2 * 4 + 3], -1);
+  EXPECT_EQ(grid.data[0], 0);
+  EXPECT_EQ(std::count(grid.data.begin(), grid.data.end(), 0), 10);
+}
+
+TEST(PoseConversion, RoundTripAndYawOnly) {
+  const stand_in_line::navigation::Pose2 p{1.5, -2.0, -2.8};
+  const geometry_msgs::Pose m = ToRos(p);
+  EXPECT_DOUBLE_EQ(m.position.z, 0.0);
+  EXPECT_NEAR(m.orientation.x, 0.0, 1e-12);
+  EXPECT_NEAR(m.orientation.y, 0.0, 1e-12);
+  const stand_in_line::navigation::Pose2 back = FromRos(m);
+  EXPECT_DOUBLE_EQ(back.x, 1.5);
+  EXPECT_DOUBLE_EQ(back.y, -2.0);
+  EXPECT_NEAR(back.yaw, -2.8, 1e-12);
+}
+
+// Each pose of a path faces the next point; the last keeps the last segment's heading.
+TEST(PathConversion, PosesFaceTheNextPoint) {
+  std_msgs::Header header;
+  header.frame_id = "map";
+  const nav_msgs::Path path =
+      PathToRos({Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1)}, header);
+  ASSERT_EQ(path.poses.size(), 3u);
+  EXPECT_EQ(path.poses[2].header.frame_id, "map");
+  EXPECT_NEAR(FromRos(path.poses[0].pose).yaw, 0.0, 1e-12);
+  EXPECT_NEAR(FromRos(path.poses[1].pose).yaw, M_PI / 2, 1e-12);
+  EXPECT_NEAR(FromRos(path.poses[2].pose).yaw, M_PI / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(path.poses[2].pose.position.y, 1.0);
+  EXPECT_TRUE(PathToRos({}, header).poses.empty());
 }
 
 }  // namespace
