@@ -1,6 +1,7 @@
 // The stand_in_line node's interface (issue 6): test/ros/stand_in_line.test. This test node is
 // the scripted world: it integrates cmd_vel into tf map -> base_link (a kinematic base) and
 // publishes detections with nobody in them; no laser or sonar (~sonar_count 0).
+//   - a misspelled parameter stops the node at start-up with one FATAL line naming it;
 //   - invalid goals (a NaN, an unknown frame) are rejected with a reason, the node stays up;
 //   - a goal at a line with nobody in it ends at the head: the robot drives to the point of
 //     service and the action succeeds, with feedback, line_state, hold_localization and
@@ -8,6 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <mutex>
 #include <string>
@@ -24,6 +28,7 @@
 #include "stand_in_line/LineState.h"
 #include "stand_in_line/PersonArray.h"
 #include "stand_in_line/StandInLineAction.h"
+#include "stand_in_line/ros/node.h"
 
 namespace stand_in_line_ros {
 namespace {
@@ -111,6 +116,39 @@ class StandInLineNodeTest : public ::testing::Test {
   ScriptedWorld world_;
   Client client_;
 };
+
+TEST(StandInLineNode, AMisspelledParameterStopsTheNodeWithOneFatalLine) {
+  const std::string node = "/stand_in_line_bad_param";
+  ASSERT_TRUE(testing::SpinUntil([&] { return !testing::NodeAlive(node); }, 30.0))
+      << node << " is still up";
+  // Its output (output="log": roslaunch keeps it as <node>-<n>-stdout.log / -stderr.log in the
+  // run's log folder, $ROS_LOG_DIR else $ROS_HOME/log/<run_id>).
+  std::string run_id;
+  ASSERT_TRUE(ros::param::get("/run_id", run_id));
+  const char* log_dir = std::getenv("ROS_LOG_DIR");
+  const std::string dir =
+      log_dir != nullptr ? std::string(log_dir) : stand_in_line_ros::RosHome() + "/log/" + run_id;
+  int fatal = 0;
+  std::string lines;
+  testing::SpinUntil(
+      [&] {
+        fatal = 0;
+        lines.clear();
+        std::error_code ec;
+        for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+          if (entry.path().filename().string().rfind("stand_in_line_bad_param-", 0) != 0) continue;
+          std::ifstream in(entry.path());
+          for (std::string line; std::getline(in, line);) {
+            lines += line + "\n";
+            if (line.find("FATAL") != std::string::npos) ++fatal;
+          }
+        }
+        return fatal > 0;
+      },
+      10.0);
+  EXPECT_EQ(fatal, 1) << dir << ":\n" << lines;
+  EXPECT_NE(lines.find("rate_hz_typo"), std::string::npos) << lines;
+}
 
 TEST_F(StandInLineNodeTest, InvalidGoalsAreRejectedWithAReasonAndTheNodeStaysUp) {
   client_.sendGoal(Goal(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0));
