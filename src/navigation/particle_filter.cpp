@@ -311,13 +311,13 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
       }
     }
     int skipped = 0;
-    for (int b = 0; b < result.laser_used; ++b) {
+    for (int b = 0; b < nb; ++b) {
       if (support[b] < o.beam_skip_threshold) {
         use[b] = 0;
         ++skipped;
       }
     }
-    if (skipped > o.beam_skip_max_fraction * result.laser_used) {
+    if (skipped > o.beam_skip_max_fraction * nb) {
       std::fill(use.begin(), use.end(), 1);
       skipped = 0;
     }

@@ -189,6 +189,25 @@ TEST(ParticleFilter, PeopleNotOnTheMapDoNotBreakTracking) {
   EXPECT_LT(MaxFrom(r.yaw_error, 0), 0.1);
 }
 
+TEST(ParticleFilter, SonarEchoesOffPeopleAreSkippedLikeTheLasers) {
+  const OccupancyMap map = Corridor();
+  // Two people beside the robot, between it and the walls, out of the forward laser strip.
+  const std::vector<Circle> people = {{{3.0, 1.45}, 0.2}, {{3.0, 0.3}, 0.2}};
+  std::mt19937 rng(3);
+  const behavior::RangeReadings with = Sense(map, people, {3.0, 0.9, 0.0}, &rng);
+  const behavior::RangeReadings without = Sense(map, {}, {3.0, 0.9, 0.0}, &rng);
+  ASSERT_EQ(with.laser.size(), without.laser.size());  // the laser does not see them
+  ParticleFilterOptions options;
+  options.sonar_beams = 24;
+  ParticleFilter a(map, options), b(map, options);
+  a.Initialize({3.0, 0.9, 0.0}, Eigen::Vector3d(0.05, 0.05, 0.02));
+  b.Initialize({3.0, 0.9, 0.0}, Eigen::Vector3d(0.05, 0.05, 0.02));
+  const UpdateResult ra = a.Update(with), rb = b.Update(without);
+  EXPECT_EQ(ra.sonar_used, 24);
+  // The echoes off the people land far from any wall for every particle: left out.
+  EXPECT_GE(ra.skipped, rb.skipped + 2);
+}
+
 TEST(ParticleFilter, SameSeedSameEstimates) {
   const OccupancyMap map = Corridor();
   auto estimate = [&](std::uint32_t seed) {

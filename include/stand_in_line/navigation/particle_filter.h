@@ -86,14 +86,16 @@ struct ParticleFilterOptions {
   // scores end points inside thick walls as perfect hits, which can pull particles into them.
   double outside_free_likelihood = 1e-6;
 
-  // Beam skipping (AMCL's do_beamskip), laser only: a return that lands within
+  // Beam skipping (AMCL's do_beamskip), laser and sonar: a return that lands within
   // beam_skip_distance_m of a wall for less than beam_skip_threshold of the particle weight is
-  // something not on the map (a person filling the 30 deg strip) and is left out, for every
-  // particle alike. Without it a person's returns pull the heading until they land on a wall. When
-  // more than beam_skip_max_fraction of the returns would be skipped the filter may be lost: all
-  // are used. The sonar ring is never skipped: it sees all around, so it keeps contradicting a
-  // wrong belief that skipping would otherwise protect. Chosen: 3 laser sigmas; AMCL's 0.3, 0.9.
-  // beam_skip_threshold 0 = off.
+  // something not on the map (a person filling the 30 deg strip, people around the ring) and is
+  // left out, for every particle alike. Without it a person's returns pull the heading until they
+  // land on a wall. When more than beam_skip_max_fraction of the returns would be skipped the
+  // filter may be lost: all are used. The sonar was once exempt (it sees all around, so it keeps
+  // contradicting a wrong belief), but in the open foyer its echoes off the line of people pulled
+  // the estimate 0.98 m off in 20 s (default coffee scenario, seed 1; 0.32 m with sonar skipped
+  // too, 0.16 m with no sonar, but the corridor test needs the ring). Chosen: 3 laser sigmas;
+  // AMCL's 0.3, 0.9. beam_skip_threshold 0 = off.
   double beam_skip_distance_m = 0.25;
   double beam_skip_threshold = 0.3;
   double beam_skip_max_fraction = 0.9;
