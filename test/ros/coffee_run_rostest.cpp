@@ -1,7 +1,8 @@
-// A whole coffee run over ROS (test/ros/coffee_run.test): the BuyCoffee goal to the scenario's
-// order place, as order_coffee sends it; the errand must deliver the cup (the action succeeds,
-// the simulator's sim/cup_in_holder is true, the robot's own estimate (tf map -> base_link) is
-// back within 1 m of the order place), passing through Table 2's steps.
+// A whole coffee run over ROS (test/ros/coffee_run.test): a goal with a NaN is rejected with a
+// reason; then the BuyCoffee goal to the scenario's order place, as order_coffee sends it; the
+// errand must deliver the cup (the action succeeds, the simulator's sim/cup_in_holder is true, the
+// robot's own estimate (tf map -> base_link) is back within 1 m of the order place), passing
+// through Table 2's steps.
 
 #include <cmath>
 #include <set>
@@ -35,6 +36,18 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
   tf2_ros::TransformListener listener(tf);
   Client client(nh, "buy_coffee", true);
   ASSERT_TRUE(client.waitForServer(ros::Duration(60.0)));
+
+  // A bad goal first: rejected with a reason, and the errand below still runs.
+  stand_in_line::BuyCoffeeGoal bad;
+  bad.deliver_to.header.frame_id = "map";
+  bad.deliver_to.pose.position.x = std::nan("");
+  bad.deliver_to.pose.orientation.w = 1.0;
+  client.sendGoal(bad);
+  ASSERT_TRUE(client.waitForResult(ros::Duration(10.0)));
+  EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::REJECTED);
+  ASSERT_TRUE(client.getResult());
+  EXPECT_NE(client.getResult()->reason.find("finite"), std::string::npos)
+      << client.getResult()->reason;
 
   stand_in_line::BuyCoffeeGoal goal;
   goal.deliver_to.header.frame_id = "map";
