@@ -14,6 +14,7 @@
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <std_msgs/Bool.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -82,6 +83,30 @@ TEST(Navigation, MapTfAndAMoveBaseGoal) {
   EXPECT_NEAR(pose->pose.pose.position.y, 6.0, 0.2);
   EXPECT_NEAR(std::hypot(odom->pose.pose.position.x - 32.0, odom->pose.pose.position.y - 6.0), 0.0,
               0.3);
+
+  // Localization held (as in line): the estimate moves exactly as the odometry does.
+  auto hold_pub = nh.advertise<std_msgs::Bool>("navigation/hold_localization", 1, true);
+  std_msgs::Bool hold;
+  hold.data = true;
+  hold_pub.publish(hold);
+  SpinUntil([] { return false; }, 1.0);
+  const nav_msgs::Odometry odom0 = *odom;
+  const geometry_msgs::PoseWithCovarianceStamped pose0 = *pose;
+  goal.target_pose.pose.position.x = 32.5;
+  goal.target_pose.header.stamp = ros::Time::now();
+  client.sendGoal(goal);
+  ASSERT_TRUE(client.waitForResult(ros::Duration(30.0)));
+  EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::SUCCEEDED);
+  odom.reset();
+  pose.reset();
+  ASSERT_TRUE(
+      SpinUntil([&] { return odom && pose && pose->header.stamp == odom->header.stamp; }, 5.0));
+  const double odom_moved = std::hypot(odom->pose.pose.position.x - odom0.pose.pose.position.x,
+                                       odom->pose.pose.position.y - odom0.pose.pose.position.y);
+  const double pose_moved = std::hypot(pose->pose.pose.position.x - pose0.pose.pose.position.x,
+                                       pose->pose.pose.position.y - pose0.pose.pose.position.y);
+  EXPECT_GT(odom_moved, 0.3);
+  EXPECT_NEAR(pose_moved, odom_moved, 1e-3);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/Range.h>
 #include <std_msgs/Bool.h>
@@ -148,6 +149,46 @@ TEST_F(SimTest, BaseMovesOnCmdVelAndIgnoresNan) {
   SpinUntil([] { return false; }, 1.0);
   EXPECT_NEAR(odom_->pose.pose.position.x, x1, 0.01);
   EXPECT_TRUE(std::isfinite(odom_->pose.pose.position.x));
+}
+
+// The head looking down at the cup holder (URDF tilt 0.82 rad) brings the holder view; stereo
+// images stop while stereo/enable is false and come back when it is true.
+TEST_F(SimTest, HolderViewWhenLookingDownAndStereoEnable) {
+  std::optional<sensor_msgs::Image> holder;
+  auto holder_sub = nh_.subscribe<sensor_msgs::Image>(
+      "cup_holder/image_raw", 2, [&](const sensor_msgs::ImageConstPtr& m) { holder = *m; });
+  auto joints_pub = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+  auto enable_pub = nh_.advertise<std_msgs::Bool>("stereo/enable", 1, true);
+  ASSERT_TRUE(SpinUntil([&] { return joints_pub.getNumSubscribers() > 0 && left_; }, 30.0));
+  // Level head: no holder view within two camera periods (1.6 s of sim time).
+  const ros::Time level = ros::Time::now();
+  while (ros::Time::now() < level + ros::Duration(1.6)) SpinUntil([] { return false; }, 0.05);
+  EXPECT_FALSE(holder.has_value());
+
+  sensor_msgs::JointState down;
+  down.name = {"pan_joint", "tilt_joint"};
+  down.position = {0.0, 0.82};
+  joints_pub.publish(down);
+  ASSERT_TRUE(SpinUntil([&] { return holder.has_value(); }, 10.0)) << "no cup-holder view";
+  EXPECT_EQ(holder->encoding, "mono8");
+  EXPECT_GT(holder->width, 0u);  // the part of the left image around the holder
+  EXPECT_GT(holder->height, 0u);
+  EXPECT_LE(holder->width, 320u);
+
+  std_msgs::Bool off;
+  off.data = false;
+  enable_pub.publish(off);
+  SpinUntil([] { return false; }, 1.0);  // let a frame in flight arrive
+  left_.reset();
+  const ros::Time t = ros::Time::now();
+  while (ros::Time::now() < t + ros::Duration(2.0)) SpinUntil([] { return false; }, 0.05);
+  EXPECT_FALSE(left_.has_value()) << "stereo rendered while disabled";
+  std_msgs::Bool on;
+  on.data = true;
+  enable_pub.publish(on);
+  EXPECT_TRUE(SpinUntil([&] { return left_.has_value(); }, 10.0));
+  down.position = {0.0, 0.0};
+  joints_pub.publish(down);
 }
 
 // The same binary with a scenario that has a misspelled key exits non-zero after one FATAL line
