@@ -25,6 +25,7 @@
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/Range.h>
 #include <std_msgs/Bool.h>
+#include <std_msgs/String.h>
 
 #include "rostest_util.h"
 
@@ -189,6 +190,24 @@ TEST_F(SimTest, HolderViewWhenLookingDownAndStereoEnable) {
   EXPECT_TRUE(SpinUntil([&] { return left_.has_value(); }, 10.0));
   down.position = {0.0, 0.0};
   joints_pub.publish(down);
+}
+
+// The person asked "are you in line?" answers on speech/answer after speaking time and the
+// answer delay (config/sim.yaml: 2.5 words/s, 1.5 s); a person in line says yes. (A second sim,
+// in namespace ask, with its own clock topic: the answer comes in its sim time.)
+TEST_F(SimTest, ThePersonAskedAnswers) {
+  std::optional<std::string> answer;
+  auto answer_sub = nh_.subscribe<std_msgs::String>(
+      "/ask/speech/answer", 2, [&](const std_msgs::StringConstPtr& m) { answer = m->data; });
+  auto say_pub = nh_.advertise<std_msgs::String>("/ask/speech/say", 1);
+  ASSERT_TRUE(SpinUntil(
+      [&] { return say_pub.getNumSubscribers() > 0 && answer_sub.getNumPublishers() > 0; }, 30.0));
+  std_msgs::String say;
+  say.data = "Excuse me, are you in line?";
+  say_pub.publish(say);
+  // 5 words (2 s) + 1.5 s of sim time at 2x real time: ~2 s of wall time.
+  ASSERT_TRUE(SpinUntil([&] { return answer.has_value(); }, 15.0)) << "no answer";
+  EXPECT_EQ(*answer, "yes");
 }
 
 // The same binary with a scenario that has a misspelled key exits non-zero after one FATAL line
