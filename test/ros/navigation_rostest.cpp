@@ -7,6 +7,7 @@
 #include <optional>
 
 #include <actionlib/client/simple_action_client.h>
+#include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <gtest/gtest.h>
 #include <move_base_msgs/MoveBaseAction.h>
@@ -107,6 +108,24 @@ TEST(Navigation, MapTfAndAMoveBaseGoal) {
                                        pose->pose.pose.position.y - pose0.pose.pose.position.y);
   EXPECT_GT(odom_moved, 0.3);
   EXPECT_NEAR(pose_moved, odom_moved, 1e-3);
+
+  // MCL resumes; rviz's 2D Nav Goal (/move_base_simple/goal) back to (32.0, 6.0) is driven to.
+  hold.data = false;
+  hold_pub.publish(hold);
+  auto simple_pub = nh.advertise<geometry_msgs::PoseStamped>("/move_base_simple/goal", 1);
+  ASSERT_TRUE(SpinUntil([&] { return simple_pub.getNumSubscribers() > 0; }, 10.0));
+  geometry_msgs::PoseStamped simple = goal.target_pose;
+  simple.pose.position.x = 32.0;
+  simple.header.stamp = ros::Time::now();
+  simple_pub.publish(simple);
+  EXPECT_TRUE(SpinUntil(
+      [&] {
+        return pose && std::hypot(pose->pose.pose.position.x - 32.0,
+                                  pose->pose.pose.position.y - 6.0) < 0.1;
+      },
+      30.0))
+      << "the 2D Nav Goal was not reached: at " << pose->pose.pose.position.x << ", "
+      << pose->pose.pose.position.y;
 }
 
 }  // namespace
