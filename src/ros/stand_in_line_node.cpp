@@ -80,10 +80,9 @@ void StandInLineNode::OnGoal(Server::GoalHandle goal) {
     // View the line from the side the robot is on now (as the trials do from the start pose).
     const geometry_msgs::TransformStamped r =
         io_->tf().lookupTransform(io_->map_frame(), io_->base_frame(), ros::Time(0));
-    const Eigen::Vector2d u(std::cos(sp.direction), std::sin(sp.direction));
-    const Eigen::Vector2d d(r.transform.translation.x - sp.point.x(),
-                            r.transform.translation.y - sp.point.y());
-    sp.side = u.x() * d.y() - u.y() * d.x() >= 0 ? 1 : -1;
+    sp.side = stand_in_line::social::SideOfLine(
+        sp.point, sp.direction,
+        Eigen::Vector2d(r.transform.translation.x, r.transform.translation.y));
     task.services.push_back(sp);
     line_.emplace(config_.line, *model_, task);
   } catch (const tf2::TransformException& e) {

@@ -108,9 +108,7 @@ void SimulationOptions::Validate() const {
 
 int ApproachSide(const Scenario& scenario, int index) {
   const ServicePointSpec& sp = scenario.service_points.at(index);
-  const Eigen::Vector2d u(std::cos(sp.line_direction), std::sin(sp.line_direction));
-  const Eigen::Vector2d r = Xy(scenario.robot_start) - Xy(sp.pose);
-  return u.x() * r.y() - u.y() * r.x() >= 0 ? 1 : -1;
+  return social::SideOfLine(Xy(sp.pose), sp.line_direction, Xy(scenario.robot_start));
 }
 
 Simulation::Simulation(const Scenario& scenario, const RobotModel& robot, SimulationOptions options,

@@ -250,4 +250,12 @@ TEST(LineOptions, LoadsAndRejectsUnknownOrBadKeys) {
   EXPECT_NE(error("distance_tolerance_m: x\n").find("distance_tolerance_m"), std::string::npos);
 }
 
+// The side the robot views a line from: left of its direction is +1, right -1.
+TEST(SideOfLine, LeftIsPlusOneRightIsMinusOne) {
+  EXPECT_EQ(SideOfLine({0.0, 0.0}, 0.0, {1.0, 1.0}), 1);
+  EXPECT_EQ(SideOfLine({0.0, 0.0}, 0.0, {1.0, -1.0}), -1);
+  // The kiosk's line extends west; the line scenarios' start, north of it, is on its right.
+  EXPECT_EQ(SideOfLine({34.9, 4.5}, M_PI, {31.0, 6.2}), -1);
+}
+
 }  // namespace

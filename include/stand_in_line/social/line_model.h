@@ -6,6 +6,7 @@
 // towards them. The end of the chain is the end of the line; the robot joins behind it at the
 // in-between distance.
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -63,6 +64,16 @@ struct LineResult {
 nlohmann::ordered_json ToJson(const LineResult& result);
 
 Pose2 ToPose(const perception::DetectedPerson& person);
+
+// The side of a line (through `service` [m], extending along `direction` [rad]) that `from` [m]
+// lies on: +1 on its left (counter-clockwise of the direction) or on it, -1 on its right. The
+// side the robot views the line from (behavior::ServicePoint::side).
+inline int SideOfLine(const Eigen::Vector2d& service, double direction,
+                      const Eigen::Vector2d& from) {
+  const Eigen::Vector2d u(std::cos(direction), std::sin(direction));
+  const Eigen::Vector2d r = from - service;
+  return u.x() * r.y() - u.y() * r.x() >= 0 ? 1 : -1;
+}
 
 class LineModel {
  public:
