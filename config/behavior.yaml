@@ -68,3 +68,4 @@ line_model:                     # the line of people as a chain of personal spac
   facing_tolerance_rad: 0.785398163397448
   max_bend_rad: 1.0471975511965976
   at_service_m: 0.3
+  occupied_join_m: 0.4          # someone standing where the robot would join is in line too

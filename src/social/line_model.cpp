@@ -31,6 +31,7 @@ LineOptions LineOptions::Load(OptionReader& reader) {
   reader.Get("facing_tolerance_rad", &o.facing_tolerance_rad);
   reader.Get("max_bend_rad", &o.max_bend_rad);
   reader.Get("at_service_m", &o.at_service_m);
+  reader.Get("occupied_join_m", &o.occupied_join_m);
   reader.Finish();
   o.Validate();
   return o;
@@ -42,6 +43,7 @@ void LineOptions::Validate() const {
   RequireInRange(facing_tolerance_rad, 0.0, M_PI, "line", "facing_tolerance_rad");
   RequireInRange(max_bend_rad, 0.0, M_PI, "line", "max_bend_rad");
   RequireNonNegative(at_service_m, "line", "at_service_m");
+  RequireNonNegative(occupied_join_m, "line", "occupied_join_m");
   RequireOption(std::isfinite(head_tolerance_m) && std::isfinite(distance_tolerance_m) &&
                     std::isfinite(at_service_m),
                 "line", "tolerances", "must be finite", 0.0);
@@ -101,13 +103,18 @@ LineResult LineModel::Find(const std::vector<perception::DetectedPerson>& people
   std::vector<bool> used(n, false);
   LineResult result;
 
-  // The head: the nearest person near the point of service who faces it.
+  // The head: the nearest person near the point of service who faces it, and not beyond it on
+  // the counter's side (the attendant, or a phantom on the counter, was taken for a head that
+  // the robot then queued behind, 0.9 m beside the point of service: coffee_quiet, seed 1).
   const Pose2 service{query.service.x(), query.service.y(), 0.0};
+  const Eigen::Vector2d along(std::cos(query.direction), std::sin(query.direction));
   int head = -1;
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {
     const double d = Distance(poses[i], service);
     if (d > options_.head_tolerance_m || d >= best) continue;
+    const Eigen::Vector2d offset(poses[i].x - service.x, poses[i].y - service.y);
+    if (offset.dot(along) < -options_.at_service_m) continue;
     if (d > options_.at_service_m &&
         std::abs(WrapAngle(poses[i].yaw - Heading(poses[i], service))) >
             options_.facing_tolerance_rad) {
@@ -133,6 +140,21 @@ LineResult LineModel::Find(const std::vector<perception::DetectedPerson>& people
         if (std::abs(bend) > options_.max_bend_rad) continue;
         next = j;
         nearest = d;
+      }
+      if (next < 0) {
+        // Someone standing where the robot would join is in line whatever their facing or
+        // spacing (a customer turned round to chat, 0.4 m behind the one ahead): the line goes
+        // on behind them. Joining in front of them was a line cut (straight_6, seed 6).
+        const int count = static_cast<int>(result.line.size());
+        const double direction =
+            count >= 2 ? Heading(poses[result.line[count - 2]], ahead) : previous_direction;
+        const Pose2 join = JoinBehind(ahead, direction);
+        double closest = options_.occupied_join_m;
+        for (int j = 0; j < n; ++j) {
+          if (used[j] || Distance(join, poses[j]) >= closest) continue;
+          next = j;
+          closest = Distance(join, poses[j]);
+        }
       }
       if (next < 0) break;
       previous_direction = Heading(ahead, poses[next]);

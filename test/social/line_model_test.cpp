@@ -82,10 +82,15 @@ TEST(LineModel, QueueSpacingIsBetweenClosestAndFarthest) {
 TEST(LineModel, PersonFacingBackwardsEndsTheLineByDefault) {
   auto people = StraightLine(5);
   people[3].facing = 0.0;  // turned round, facing away from the one ahead
+  people[3].y = 0.45;      // ... and a step aside, off where the robot would join
   const LineModel model(kSpace, LineOptions());
   const LineResult r = model.Find(people, Service());
   EXPECT_EQ(r.line, (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(r.not_in_line, (std::vector<int>{3, 4}));
+  // On the spot where the robot would join, they are in line whatever their facing (the robot
+  // cannot stand in their place), and so is the one behind them.
+  people[3].y = 0.0;
+  EXPECT_EQ(model.Find(people, Service()).line, (std::vector<int>{0, 1, 2, 3, 4}));
 }
 
 TEST(LineModel, LastPersonFacingBackwardsMakesTheRobotStandFurther) {
@@ -153,7 +158,11 @@ TEST(LineModel, GapOverTheFarthestDistanceEndsTheLine) {
   auto people = StraightLine(3);
   const LineOptions options;
   const double farthest = FarthestDistance(kSpace, M_PI, 0.0);
-  people.push_back(At(people[2].x + farthest + options.distance_tolerance_m + 0.05, 0.0, M_PI));
+  // Beyond the farthest distance, and clear of where the robot would join (nearer, they would
+  // be in line: the robot could not stand there).
+  const double gap =
+      std::max(farthest + options.distance_tolerance_m, kQueue + options.occupied_join_m) + 0.05;
+  people.push_back(At(people[2].x + gap, 0.0, M_PI));
   people.push_back(At(people[3].x + kQueue, 0.0, M_PI));
   const LineModel model(kSpace, options);
   const LineResult r = model.Find(people, Service());
@@ -169,11 +178,15 @@ TEST(LineModel, GapOverTheFarthestDistanceEndsTheLine) {
 
 TEST(LineModel, SomeoneTooCloseIsNotTheNextInLine) {
   auto people = StraightLine(2);
-  const LineOptions options;
+  LineOptions options;
+  options.occupied_join_m = 0;  // the chain's own rule alone
   people[1].x =
       people[0].x + ClosestDistance(kSpace, M_PI, 0.0) - options.distance_tolerance_m - 0.05;
-  const LineModel model(kSpace, options);
-  EXPECT_EQ(model.Find(people, Service()).line, (std::vector<int>{0}));
+  EXPECT_EQ(LineModel(kSpace, options).Find(people, Service()).line, (std::vector<int>{0}));
+  // But standing where the robot would join, they are taken as in line: joining in front of
+  // them would push in.
+  EXPECT_EQ(LineModel(kSpace, LineOptions()).Find(people, Service()).line,
+            (std::vector<int>{0, 1}));
 }
 
 TEST(LineModel, HeadMustBeNearTheServiceAndFaceIt) {
@@ -192,6 +205,36 @@ TEST(LineModel, HeadMustBeNearTheServiceAndFaceIt) {
   auto away = StraightLine(1);
   away[0].facing = 0.0;
   EXPECT_TRUE(model.Find(away, Service()).line.empty());
+}
+
+TEST(LineModel, NobodyBeyondThePointOfServiceOnTheCountersSideIsTheHead) {
+  const LineModel model(kSpace, LineOptions());
+  const LineQuery q = Service();
+  const Eigen::Vector2d along(std::cos(q.direction), std::sin(q.direction));
+  // 0.7 m past the point, towards the counter, 0.8 m to the side, facing the point: the
+  // attendant's place (the line extends along `along`, the counter lies against it).
+  const Eigen::Vector2d side(-along.y(), along.x());
+  const Eigen::Vector2d p = q.service - 0.7 * along + 0.8 * side;
+  const double facing = std::atan2(q.service.y() - p.y(), q.service.x() - p.x());
+  EXPECT_TRUE(model.Find({At(p.x(), p.y(), facing)}, q).line.empty());
+  // The served customer just past the point (within at_service_m) is still the head.
+  const Eigen::Vector2d served = q.service - 0.2 * along;
+  const double to_counter = std::atan2(-along.y(), -along.x());
+  EXPECT_EQ(model.Find({At(served.x(), served.y(), to_counter)}, q).line.size(), 1U);
+}
+
+TEST(LineModel, SomeoneWhereTheRobotWouldJoinIsInLineWhateverTheirFacing) {
+  const LineModel model(kSpace, LineOptions());
+  // The head, then someone turned round 0.4 m behind them (too close and facing away: no link),
+  // then one more in line behind that one.
+  std::vector<DetectedPerson> people = {At(0.5, 0.0, M_PI), At(0.9, 0.02, 0.0),
+                                        At(0.9 + kQueue, 0.0, M_PI)};
+  const LineResult r = model.Find(people, Service());
+  EXPECT_EQ(r.line, (std::vector<int>{0, 1, 2}));
+  EXPECT_GT(r.join.x, 0.9 + kQueue);  // behind the last, not in front of the one turned round
+  LineOptions off;
+  off.occupied_join_m = 0;
+  EXPECT_EQ(LineModel(kSpace, off).Find(people, Service()).line, (std::vector<int>{0}));
 }
 
 TEST(LineModel, NoPeopleIsAnEmptyLine) {

@@ -36,6 +36,10 @@ struct LineOptions {
   // pose error (~5 cm of heading error at 1.5 m) can put them on the counter side of the point,
   // where "facing the point" would reverse (measured in the simulator's trials).
   double at_service_m = 0.3;
+  // [m] a person this close to where the robot would join behind the end is in line too, and the
+  // line goes on behind them: the robot could not stand there without touching them, whatever
+  // their facing or spacing. The robot's radius (0.3 m) plus stereo's ~0.1 m. 0 = off.
+  double occupied_join_m = 0.4;
 
   static LineOptions Load(OptionReader& reader);  // keys as the member names
   void Validate() const;                          // throws OptionError naming the key
