@@ -110,9 +110,24 @@ std::vector<Eigen::Vector2d> Navigator::ReadingsInMap(const NavigatorInput& inpu
   for (const Eigen::Vector2d& p : input.readings.laser) {
     if (p.allFinite() && p.norm() <= range) points.push_back(TransformPoint(input.pose, p));
   }
-  for (const behavior::SonarReading& s : input.readings.sonar) {
+  // A sonar's echo may come from anywhere in its 30 deg cone, but is placed on its axis: a person
+  // beside the path, echoing off-axis into the forward transducers, was put on the path and
+  // blocked every re-plan in a corridor (coffee_corridor). Only echoes no longer than both
+  // neighbours' (the transducer that faces the object most squarely) are used.
+  const std::vector<behavior::SonarReading>& ring = input.readings.sonar;
+  const std::size_t n = ring.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const behavior::SonarReading& s = ring[k];
     if (!std::isfinite(s.range) || s.range >= options_.sonar_max_range_m || s.range > range) {
       continue;
+    }
+    if (n >= 3) {
+      const double before = ring[(k + n - 1) % n].range, after = ring[(k + 1) % n].range;
+      constexpr double kSlack = 0.05;  // [m] sonar noise
+      if ((std::isfinite(before) && s.range > before + kSlack) ||
+          (std::isfinite(after) && s.range > after + kSlack)) {
+        continue;
+      }
     }
     const Eigen::Vector2d p(s.range * std::cos(s.bearing), s.range * std::sin(s.bearing));
     points.push_back(TransformPoint(input.pose, p));

@@ -152,6 +152,27 @@ TEST(Navigator, ReplansAroundAPersonStandingInTheDoorway) {
   EXPECT_GT(run.min_wall_clearance, kRadius);  // nor a wall
 }
 
+TEST(Navigator, PassesAPersonStandingByTheCorridorWall) {
+  // A 1.8 m corridor (coffee_corridor's) with a person by its north wall, half in the robot's
+  // lane along the middle: the way round them is 1.1 m wide. Off-axis sonar echoes of that
+  // person, once placed on the transducers' axes, blocked every re-plan.
+  OccupancyMap map(180, 36, kRes, Eigen::Vector3d::Zero(), CellState::kFree);
+  for (int i = 0; i < 180; ++i) {
+    map.Set(i, 0, CellState::kOccupied);
+    map.Set(i, 35, CellState::kOccupied);
+  }
+  for (int j = 0; j < 36; ++j) {
+    map.Set(0, j, CellState::kOccupied);
+    map.Set(179, j, CellState::kOccupied);
+  }
+  const std::vector<Circle> person = {{{4.5, 1.3}, 0.2}};
+  const Pose2 goal{8.0, 0.9, 0.0};
+  const NavRun run = Navigate(map, person, {1.0, 0.9, 0.0}, goal, NavigatorOptions{}, 200.0);
+  ASSERT_TRUE(run.arrived) << run.failure;
+  EXPECT_LT(run.time, 80.0);  // 7 m at 0.2 m/s is 35 s: no long stand-off
+  EXPECT_GT(run.min_gap_people, 0.05);
+}
+
 TEST(Navigator, StraightThroughWhenNobodyIsInTheWay) {
   const OccupancyMap map = TwoRooms(true);
   const NavRun run = Navigate(map, {}, {1.0, 1.0, 0.0}, {5.0, 1.0, 0.0}, NavigatorOptions{}, 100);
