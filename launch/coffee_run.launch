@@ -18,11 +18,6 @@
     <arg name="seed" value="$(arg seed)"/>
   </include>
 
-  <!-- The detector's frame is the floor under the left camera: stereo_vision moves its people
-       into base_link by the camera's tf (include/stand_in_line/ros/stereo_vision_node.h), so
-       that the behaviour nodes can bring them to map with tf2. -->
-  <param name="stereo_vision/camera_frame" value="camera_left"/>
-
   <node pkg="stand_in_line" type="coffee_task" name="coffee_task" output="screen">
     <param name="package_root" value="$(find stand_in_line)"/>
     <param name="scenario" value="$(arg scenario)"/>
