@@ -27,6 +27,8 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
   ros::NodeHandle nh;
   std::string scenario_path;
   ASSERT_TRUE(ros::NodeHandle("~").getParam("scenario", scenario_path));
+  // [s] wall time the errand may take (its sim time over the real-time factor reached).
+  const double wall_limit = ros::NodeHandle("~").param("wall_limit_s", 270.0);
   const stand_in_line::social::Pose2 place =
       stand_in_line::sim::Scenario::Load(scenario_path).order_at;
   bool cup = false;
@@ -65,10 +67,10 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
                   });
   const ros::WallTime start = ros::WallTime::now();
   while (ros::ok() && !client.getState().isDone() &&
-         ros::WallTime::now() - start < ros::WallDuration(270.0)) {
+         ros::WallTime::now() - start < ros::WallDuration(wall_limit)) {
     ros::WallDuration(0.2).sleep();
   }
-  ASSERT_TRUE(client.getState().isDone()) << "not done after 270 s wall\n" << log;
+  ASSERT_TRUE(client.getState().isDone()) << "not done after " << wall_limit << " s wall\n" << log;
   const auto result = client.getResult();
   ASSERT_TRUE(result);
   EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)
