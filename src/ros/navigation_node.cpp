@@ -66,6 +66,7 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 10);
   plan_pub_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
+  goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("move_base/current_goal", 1, true);
   cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
   simple_goal_pub_ = nh.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
   std_msgs::Header header;
@@ -216,6 +217,9 @@ void NavigationNode::OnGoal() {
     return;
   }
   active_ = true;
+  target.header.frame_id = map_frame_;
+  target.header.stamp = now;
+  goal_pub_.publish(target);
   ROS_INFO("navigation: planned %.1f m to (%.2f, %.2f, %.2f)", plan.length_m, g.x, g.y, g.yaw);
 }
 

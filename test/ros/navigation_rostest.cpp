@@ -41,6 +41,10 @@ TEST(Navigation, MapTfAndAMoveBaseGoal) {
       [&](const geometry_msgs::PoseWithCovarianceStampedConstPtr& m) { pose = *m; });
   auto plan_sub =
       nh.subscribe<nav_msgs::Path>("plan", 1, [&](const nav_msgs::PathConstPtr& m) { plan = *m; });
+  std::optional<geometry_msgs::PoseStamped> current_goal;  // rviz's Goal display
+  auto goal_sub = nh.subscribe<geometry_msgs::PoseStamped>(
+      "move_base/current_goal", 1,
+      [&](const geometry_msgs::PoseStampedConstPtr& m) { current_goal = *m; });
   tf2_ros::Buffer tf;
   tf2_ros::TransformListener listener(tf);
 
@@ -75,8 +79,11 @@ TEST(Navigation, MapTfAndAMoveBaseGoal) {
   // The action client spins its own queue: take in what came on the others meanwhile.
   odom.reset();
   pose.reset();
-  ASSERT_TRUE(SpinUntil([&] { return plan && odom && pose; }, 5.0));
+  ASSERT_TRUE(SpinUntil([&] { return plan && odom && pose && current_goal; }, 5.0));
   EXPECT_FALSE(plan->poses.empty());
+  EXPECT_EQ(current_goal->header.frame_id, "map");
+  EXPECT_NEAR(current_goal->pose.position.x, 32.0, 1e-6);
+  EXPECT_NEAR(current_goal->pose.position.y, 6.0, 1e-6);
   EXPECT_EQ(plan->header.frame_id, "map");
   // The estimate is at the goal (the path follower's tolerance) and the odometry agrees that
   // the base moved ~1 m.

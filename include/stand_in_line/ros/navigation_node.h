@@ -25,6 +25,8 @@
 //   amcl_pose    geometry_msgs/PoseWithCovarianceStamped  the estimate (x, y, yaw covariance)
 //   /tf          map -> odom, stamped with the odometry's time + ~transform_tolerance_s
 //   plan         nav_msgs/Path           the current plan (frame map), on every (re)plan
+//   move_base/current_goal  geometry_msgs/PoseStamped  (latched) the goal being driven to, in map
+//                as move_base names it (rviz's Goal display)
 //   cmd_vel      geometry_msgs/Twist     only while a goal is active (to base_control); one zero
 //                                        Twist when the goal ends
 // Action server:
@@ -103,7 +105,7 @@ class NavigationNode {
   tf2_ros::TransformListener tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   std::unique_ptr<RangeInput> ranges_;
-  ros::Publisher map_pub_, pose_pub_, plan_pub_, cmd_pub_, simple_goal_pub_;
+  ros::Publisher map_pub_, pose_pub_, plan_pub_, cmd_pub_, simple_goal_pub_, goal_pub_;
   ros::Subscriber odom_sub_, hold_sub_, initial_sub_, simple_goal_sub_, blocked_sub_;
   std::unique_ptr<actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>> server_;
 };
