@@ -28,26 +28,6 @@ Pose2 PoseOf(const geometry_msgs::TransformStamped& t) {
   return {t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation)};
 }
 
-geometry_msgs::Point MarkerPoint(double x, double y, double z) {
-  geometry_msgs::Point p;
-  p.x = x;
-  p.y = y;
-  p.z = z;
-  return p;
-}
-
-Marker LineMarker(const std_msgs::Header& header, const std::string& ns, int id, int type) {
-  Marker m;
-  m.header = header;
-  m.ns = ns;
-  m.id = id;
-  m.type = type;
-  m.action = Marker::ADD;
-  m.pose.orientation.w = 1.0;
-  m.color.a = 1.0;
-  return m;
-}
-
 }  // namespace
 
 BehaviorIo::BehaviorIo(ros::NodeHandle nh, NodeParams* params, BehaviorIoOptions options)
@@ -225,7 +205,7 @@ void BehaviorIo::PublishLine(const std::vector<DetectedPerson>& people,
   // radii towards each direction), on the floor, orange.
   constexpr int kRim = 48;
   for (size_t i = 0; i < people.size(); ++i) {
-    Marker space = LineMarker(header, "space", static_cast<int>(i), Marker::LINE_STRIP);
+    Marker space = NewMarker(header, "space", static_cast<int>(i), Marker::LINE_STRIP);
     space.scale.x = 0.02;
     space.color.r = 1.0;
     space.color.g = 0.5;
@@ -235,29 +215,29 @@ void BehaviorIo::PublishLine(const std::vector<DetectedPerson>& people,
                               model.space().Radius(stand_in_line::social::SpaceCase::kFarthest, a));
       const double w = people[i].facing + a;
       space.points.push_back(
-          MarkerPoint(people[i].x + r * std::cos(w), people[i].y + r * std::sin(w), 0.02));
+          ToPoint(people[i].x + r * std::cos(w), people[i].y + r * std::sin(w), 0.02));
     }
     array.markers.push_back(space);
   }
   // The chain: point of service -> people in line from the head -> the robot (magenta).
-  Marker chain = LineMarker(header, "chain", 0, Marker::LINE_STRIP);
+  Marker chain = NewMarker(header, "chain", 0, Marker::LINE_STRIP);
   chain.scale.x = 0.04;
   chain.color.r = 1.0;
   chain.color.b = 1.0;
-  chain.points.push_back(MarkerPoint(query.service.x(), query.service.y(), 0.05));
-  for (const DetectedPerson& p : people) chain.points.push_back(MarkerPoint(p.x, p.y, 0.05));
-  if (robot_place >= 0) chain.points.push_back(MarkerPoint(robot.x, robot.y, 0.05));
+  chain.points.push_back(ToPoint(query.service.x(), query.service.y(), 0.05));
+  for (const DetectedPerson& p : people) chain.points.push_back(ToPoint(p.x, p.y, 0.05));
+  if (robot_place >= 0) chain.points.push_back(ToPoint(robot.x, robot.y, 0.05));
   array.markers.push_back(chain);
   // Where the robot would join (cyan arrow).
-  Marker join = LineMarker(header, "join", 0, Marker::ARROW);
+  Marker join = NewMarker(header, "join", 0, Marker::ARROW);
   join.scale.x = 0.04;
   join.scale.y = 0.08;
   join.scale.z = 0.1;
   join.color.g = 1.0;
   join.color.b = 1.0;
-  join.points.push_back(MarkerPoint(result.join.x, result.join.y, 0.05));
-  join.points.push_back(MarkerPoint(result.join.x + 0.4 * std::cos(result.join.yaw),
-                                    result.join.y + 0.4 * std::sin(result.join.yaw), 0.05));
+  join.points.push_back(ToPoint(result.join.x, result.join.y, 0.05));
+  join.points.push_back(ToPoint(result.join.x + 0.4 * std::cos(result.join.yaw),
+                                result.join.y + 0.4 * std::sin(result.join.yaw), 0.05));
   array.markers.push_back(join);
   markers_pub_.publish(array);
 }

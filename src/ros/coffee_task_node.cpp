@@ -135,6 +135,10 @@ void CoffeeTaskNode::OnCancel(Server::GoalHandle goal) {
   stand_in_line::BuyCoffeeResult result;
   result.reason = "canceled";
   goal.setCanceled(result, result.reason);
+  Release();
+}
+
+void CoffeeTaskNode::Release() {
   active_.reset();
   coffee_.reset();
   CancelLeg();
@@ -152,11 +156,7 @@ void CoffeeTaskNode::Finish(bool success, const std::string& reason) {
     active_->setAborted(result, reason);
   }
   ROS_INFO("coffee_task: %s: %s", success ? "delivered" : "failed", reason.c_str());
-  active_.reset();
-  coffee_.reset();
-  CancelLeg();
-  io_->Stop();
-  io_->SetPhase(false, false);
+  Release();
 }
 
 void CoffeeTaskNode::CancelLeg() {

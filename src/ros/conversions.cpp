@@ -288,4 +288,25 @@ nav_msgs::Path PathToRos(const std::vector<Eigen::Vector2d>& points,
   return path;
 }
 
+visualization_msgs::Marker NewMarker(const std_msgs::Header& header, const std::string& ns, int id,
+                                     int type) {
+  visualization_msgs::Marker m;
+  m.header = header;
+  m.ns = ns;
+  m.id = id;
+  m.type = type;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.orientation.w = 1.0;
+  m.color.a = 1.0;
+  return m;
+}
+
+geometry_msgs::Point ToPoint(double x, double y, double z) {
+  geometry_msgs::Point p;
+  p.x = x;
+  p.y = y;
+  p.z = z;
+  return p;
+}
+
 }  // namespace stand_in_line_ros

@@ -112,6 +112,10 @@ void StandInLineNode::OnCancel(Server::GoalHandle goal) {
   stand_in_line::StandInLineResult result;
   result.reason = "canceled";
   goal.setCanceled(result, result.reason);
+  Release();
+}
+
+void StandInLineNode::Release() {
   active_.reset();
   line_.reset();
   io_->Stop();
@@ -128,10 +132,7 @@ void StandInLineNode::Finish(bool success, const std::string& reason) {
     active_->setAborted(result, reason);
   }
   ROS_INFO("stand_in_line: %s: %s", success ? "succeeded" : "failed", reason.c_str());
-  active_.reset();
-  line_.reset();
-  io_->Stop();
-  io_->SetPhase(false, false);
+  Release();
 }
 
 void StandInLineNode::OnTimer(const ros::TimerEvent& /*event*/) {

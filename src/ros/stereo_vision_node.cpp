@@ -37,26 +37,6 @@ const std::vector<std::string> kReconfigureParams = {"uniqueness_ratio",
                                                      "distance_map",
                                                      "people"};
 
-Marker BaseMarker(const std_msgs::Header& header, const std::string& ns, int id, int type) {
-  Marker m;
-  m.header = header;
-  m.ns = ns;
-  m.id = id;
-  m.type = type;
-  m.action = Marker::ADD;
-  m.pose.orientation.w = 1.0;
-  m.color.a = 1.0;
-  return m;
-}
-
-geometry_msgs::Point Point(double x, double y, double z) {
-  geometry_msgs::Point p;
-  p.x = x;
-  p.y = y;
-  p.z = z;
-  return p;
-}
-
 }  // namespace
 
 visualization_msgs::MarkerArray PeopleMarkers(const std::vector<DetectedPerson>& people,
@@ -72,7 +52,7 @@ visualization_msgs::MarkerArray PeopleMarkers(const std::vector<DetectedPerson>&
     const DetectedPerson& p = people[i];
     const int id = static_cast<int>(i);
     // Chest ellipse: semi-axes of the Hough model, major axis along ellipse_theta (blue).
-    Marker chest = BaseMarker(header, "chest", id, Marker::LINE_STRIP);
+    Marker chest = NewMarker(header, "chest", id, Marker::LINE_STRIP);
     chest.scale.x = 0.02;
     chest.color.b = 1.0;
     chest.color.g = 0.3;
@@ -82,29 +62,29 @@ visualization_msgs::MarkerArray PeopleMarkers(const std::vector<DetectedPerson>&
       const double t = 2.0 * M_PI * k / kRimPoints;
       const double u = model.ellipse_a_m * std::cos(t);
       const double v = model.ellipse_b_m * std::sin(t);
-      chest.points.push_back(Point(p.x + c * u - s * v, p.y + s * u + c * v, p.chest_height));
+      chest.points.push_back(ToPoint(p.x + c * u - s * v, p.y + s * u + c * v, p.chest_height));
     }
     array.markers.push_back(chest);
     // Head circle (yellow).
-    Marker head = BaseMarker(header, "head", id, Marker::LINE_STRIP);
+    Marker head = NewMarker(header, "head", id, Marker::LINE_STRIP);
     head.scale.x = 0.015;
     head.color.r = 1.0;
     head.color.g = 0.85;
     for (int k = 0; k <= kRimPoints; ++k) {
       const double t = 2.0 * M_PI * k / kRimPoints;
-      head.points.push_back(Point(p.head_x + model.head_radius_m * std::cos(t),
-                                  p.head_y + model.head_radius_m * std::sin(t), p.head_height));
+      head.points.push_back(ToPoint(p.head_x + model.head_radius_m * std::cos(t),
+                                    p.head_y + model.head_radius_m * std::sin(t), p.head_height));
     }
     array.markers.push_back(head);
     // Facing arrow from the body centre, 0.5 m long (red).
-    Marker facing = BaseMarker(header, "facing", id, Marker::ARROW);
+    Marker facing = NewMarker(header, "facing", id, Marker::ARROW);
     facing.scale.x = 0.03;  // shaft diameter
     facing.scale.y = 0.07;  // head diameter
     facing.scale.z = 0.1;   // head length
     facing.color.r = 1.0;
-    facing.points.push_back(Point(p.x, p.y, p.chest_height));
+    facing.points.push_back(ToPoint(p.x, p.y, p.chest_height));
     facing.points.push_back(
-        Point(p.x + 0.5 * std::cos(p.facing), p.y + 0.5 * std::sin(p.facing), p.chest_height));
+        ToPoint(p.x + 0.5 * std::cos(p.facing), p.y + 0.5 * std::sin(p.facing), p.chest_height));
     array.markers.push_back(facing);
   }
   return array;

@@ -65,6 +65,8 @@ class CoffeeTaskNode {
   void OnCancel(Server::GoalHandle goal);
   void OnTimer(const ros::TimerEvent& event);
   void Finish(bool success, const std::string& reason);
+  // The goal is over: drop it and the behaviour, stop the base, leave the line phase.
+  void Release();
   // Sends `goal` to move_base when it differs from the leg running; fills arrived / failed.
   void Navigate(const stand_in_line::social::Pose2& goal, bool* arrived, bool* failed);
   void CancelLeg();

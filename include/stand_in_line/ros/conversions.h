@@ -8,12 +8,14 @@
 #include <string>
 #include <vector>
 
+#include <geometry_msgs/Point.h>
 #include <geometry_msgs/Pose.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <std_msgs/Header.h>
+#include <visualization_msgs/Marker.h>
 #include <opencv2/core.hpp>
 
 #include "stand_in_line/LineState.h"
@@ -108,5 +110,11 @@ stand_in_line::navigation::Pose2 FromRos(const geometry_msgs::Pose& pose);
 // A plan's points (map frame) as a nav_msgs/Path; each pose faces the next point.
 nav_msgs::Path PathToRos(const std::vector<Eigen::Vector2d>& points,
                          const std_msgs::Header& header);
+
+// A marker to fill in: `header`, `ns`, `id`, `type`, action ADD, identity orientation, opaque
+// (colour alpha 1). Every node's rviz markers start from it.
+visualization_msgs::Marker NewMarker(const std_msgs::Header& header, const std::string& ns, int id,
+                                     int type);
+geometry_msgs::Point ToPoint(double x, double y, double z);
 
 }  // namespace stand_in_line_ros

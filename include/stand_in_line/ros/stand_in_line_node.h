@@ -52,6 +52,8 @@ class StandInLineNode {
   void OnCancel(Server::GoalHandle goal);
   void OnTimer(const ros::TimerEvent& event);
   void Finish(bool success, const std::string& reason);
+  // The goal is over: drop it and the behaviour, stop the base, leave the line phase.
+  void Release();
 
   stand_in_line::sim::TrialConfig config_;
   std::unique_ptr<BehaviorIo> io_;
