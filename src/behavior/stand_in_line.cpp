@@ -413,15 +413,11 @@ void StandInLine::InLine(const StandInLineInput& in, StandInLineOutput* out) {
   double v = FollowSpeed(front, in.robot);
   // Turn towards the route before moving up along it (a sharp bend, or after a pass).
   if (front.kind == FrontKind::kPerson && front.bearing) {
-    const double centre = front.range + options_.person_center_offset_m;
-    const double at = in.robot.yaw + *front.bearing;
-    const Eigen::Vector2d seen =
-        Xy(in.robot) + centre * Eigen::Vector2d(std::cos(at), std::sin(at));
-    followed_laser_ = RouteDistance(seen) <=
-                      options_.laser_follow_m + centre * std::tan(options_.laser_follow_drift_rad);
+    followed_laser_ = PersonAheadOnRoute(in.robot, front);
   }
-  if (v > 0 && std::abs(HeadingError(in.robot, &front)) > 0.6) v = 0;
-  out->velocity = Velocity{v, FollowTurn(in.robot, &front)};
+  const double error = HeadingError(in.robot, &front);
+  if (v > 0 && std::abs(error) > 0.6) v = 0;
+  out->velocity = Velocity{v, TurnRate(error)};
 }
 
 void StandInLine::AskInLine(const StandInLineInput& in, StandInLineOutput* out) {
@@ -594,6 +590,14 @@ bool StandInLine::RestIsStraight() const {
   return true;
 }
 
+bool StandInLine::PersonAheadOnRoute(const Pose2& robot, const FrontObservation& front) const {
+  const double centre = front.range + options_.person_center_offset_m;
+  const double at = robot.yaw + *front.bearing;
+  const Eigen::Vector2d seen = Xy(robot) + centre * Eigen::Vector2d(std::cos(at), std::sin(at));
+  return RouteDistance(seen) <=
+         options_.laser_follow_m + centre * std::tan(options_.laser_follow_drift_rad);
+}
+
 double StandInLine::RouteDistance(const Eigen::Vector2d& point) const {
   double best = (point - Xy(route_.back())).norm();
   for (size_t k = 1; k < route_.size(); ++k) {
@@ -613,13 +617,9 @@ double StandInLine::HeadingError(const Pose2& robot, const FrontObservation* fro
   if (front != nullptr && front->kind == FrontKind::kCounter && front->bearing) {
     return WrapAngle(*front->bearing);
   }
-  if (front != nullptr && front->kind == FrontKind::kPerson && front->bearing) {
-    const double centre = front->range + options_.person_center_offset_m;
-    const double at = robot.yaw + *front->bearing;
-    const Eigen::Vector2d seen = Xy(robot) + centre * Eigen::Vector2d(std::cos(at), std::sin(at));
-    const double near =
-        options_.laser_follow_m + centre * std::tan(options_.laser_follow_drift_rad);
-    if (RouteDistance(seen) <= near) return WrapAngle(*front->bearing);
+  if (front != nullptr && front->kind == FrontKind::kPerson && front->bearing &&
+      PersonAheadOnRoute(robot, *front)) {
+    return WrapAngle(*front->bearing);
   }
   // Nobody to follow after following someone along a straight rest of the line (the person
   // ahead was served, or moved on out of range): the robot stands on the line's axis, facing
@@ -641,8 +641,7 @@ double StandInLine::HeadingError(const Pose2& robot, const FrontObservation* fro
   return WrapAngle(heading - robot.yaw);
 }
 
-double StandInLine::FollowTurn(const Pose2& robot, const FrontObservation* front) const {
-  const double error = HeadingError(robot, front);
+double StandInLine::TurnRate(double error) const {
   if (std::abs(error) < 0.05) return 0;
   return std::clamp(options_.turn_gain * error, -options_.max_turn_rate_radps,
                     options_.max_turn_rate_radps);

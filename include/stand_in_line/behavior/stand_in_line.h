@@ -249,11 +249,14 @@ class StandInLine {
   bool MaybeAsk(const StandInLineInput& in, StandInLineOutput* out);
   // Forward speed [m/s] keeping the spacing to what is ahead.
   double FollowSpeed(const FrontObservation& front, const social::Pose2& robot);
-  // [rad] heading error towards the next route point (the curve of the line), and the turn
-  // rate [rad/s] that reduces it.
+  // [rad] heading error towards the next route point (the curve of the line).
   // With `front`, towards the person the laser sees ahead when they stand on the route.
   double HeadingError(const social::Pose2& robot, const FrontObservation* front = nullptr) const;
-  double FollowTurn(const social::Pose2& robot, const FrontObservation* front = nullptr) const;
+  // The turn rate [rad/s] that reduces a heading error [rad] (none within 0.05 rad).
+  double TurnRate(double error) const;
+  // Whether the person the laser sees ahead (front.bearing set) stands near the route: within
+  // laser_follow_m plus their range times tan(laser_follow_drift_rad).
+  bool PersonAheadOnRoute(const social::Pose2& robot, const FrontObservation& front) const;
   // [m] distance from `point` to the route's polyline (from the robot's next point to the head).
   double RouteDistance(const Eigen::Vector2d& point) const;
   // Whether the route's points from the robot's end to the head lie on one straight line.
