@@ -130,6 +130,8 @@ const char* MaterialName(Material material) {
       return "box";
     case Material::kFloor:
       return "floor";
+    case Material::kCup:
+      return "cup";
   }
   return "unknown";
 }

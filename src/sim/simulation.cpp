@@ -431,8 +431,11 @@ cv::Mat Simulation::RenderHolderView() const {
   parts.AddBox({h, Eigen::Vector3d(kHolder, kHolder, kHolder), 0.0});
   const double cup = options_.cup_size_m;
   if (cup_placed_) {
+    // A white paper cup: it stands out against the holder whatever the holder's texture (with
+    // the holder's own material the view changed by 4.8 % on coffee.yaml seed 12, below the
+    // detector's 5 %, and the cup was never seen).
     parts.AddBox({h + Eigen::Vector3d(0, 0, kHolder / 2 + 0.6 * cup),
-                  Eigen::Vector3d(cup, cup, 1.2 * cup), 0.0});
+                  Eigen::Vector3d(cup, cup, 1.2 * cup), 0.0, Material::kCup});
   }
   Eigen::Vector2d offset;
   const perception::CameraMount mount = LeftCamera(&offset);

@@ -117,6 +117,9 @@ double Albedo(const RayHit& hit, uint32_t seed, double texture_scale, double* sp
     case Material::kFloor:
       *specular = 1.2;
       return 0.40 * (1.0 + 1.0 * texture_scale * Fbm(hit.point, 3.0, 5, seed + 5));
+    case Material::kCup:
+      *specular = 0.5;
+      return 0.90 * (1.0 + 0.05 * texture_scale * Fbm(hit.point, 40.0, 2, seed + 6));
   }
   *specular = 0.0;
   return 0.5;

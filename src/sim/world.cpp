@@ -124,9 +124,10 @@ int World::AddPerson(const PersonSpec& spec) {
 
 void World::AddBox(const BoxSpec& box) {
   if (!(box.size.minCoeff() > 0.0)) throw std::invalid_argument("box size must be > 0");
-  AddObject(BoxMesh(box.size), Material::kBox, -1, box.center, box.yaw);
+  AddObject(BoxMesh(box.size), box.material, -1, box.center, box.yaw);
   boxes_.push_back(box);
-  BoxFrame f{box.center, 0.5 * box.size, std::cos(box.yaw), std::sin(box.yaw), {}, {}};
+  BoxFrame f{box.center, 0.5 * box.size, std::cos(box.yaw), std::sin(box.yaw), {},
+             {},         box.material};
   const double ex = std::abs(f.c) * f.half.x() + std::abs(f.s) * f.half.y();
   const double ey = std::abs(f.s) * f.half.x() + std::abs(f.c) * f.half.y();
   const Eigen::Vector3d extent(ex + 1e-9, ey + 1e-9, f.half.z() + 1e-9);
@@ -221,7 +222,7 @@ std::optional<RayHit> World::RayCast(const Eigen::Vector3d& from, const Eigen::V
     n[axis] = 1.0;
     const Eigen::Vector3d world_n(box.c * n.x() - box.s * n.y(), box.s * n.x() + box.c * n.y(),
                                   n.z());
-    consider(t, world_n, p + t * q, Material::kBox);
+    consider(t, world_n, p + t * q, box.material);
   }
   // Does the ray pass through a person's bounding cylinder before the nearest floor or wall?
   const double reach = best ? best->distance + 1e-3 : length;

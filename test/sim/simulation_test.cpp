@@ -302,6 +302,33 @@ TEST(Simulation, AttendantPutsTheOrderedCoffeeInTheHolder) {
   EXPECT_TRUE(seen);
 }
 
+TEST(Simulation, TheCupStandsOutInTheHolderViewWhateverTheSeed) {
+  // The render seed sets the holder's texture; the cup must change the view well past the
+  // detector's threshold for every seed (with the holder's own material for the cup, seed 12
+  // changed 4.8 % of the view against the 5 % threshold and the cup was never seen).
+  Spec spec = Line(0);
+  spec.robot_start = "[34.9, 4.5, 0.0]";
+  SimulationOptions options = Config().simulation;
+  options.cup_delay_min_s = options.cup_delay_max_s = 0.0;
+  const behavior::CupDetectorOptions detector_options{};
+  double lowest = 1.0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const auto sim = Make(Parse(spec), seed, options);
+    sim->SetRobotInLine(0, 0);
+    sim->CommandPanTilt(0.0, 0.82);
+    Advance(sim.get(), 1.0);
+    behavior::CupDetector detector{detector_options};
+    detector.SetReference(sim->RenderHolderView());
+    sim->Say("A coffee please.");
+    while (!sim->CupInHolder() && sim->Time() < 10.0) sim->Step();
+    ASSERT_TRUE(sim->CupInHolder()) << "seed " << seed;
+    const double changed = detector.ChangedFraction(sim->RenderHolderView());
+    lowest = std::min(lowest, changed);
+    EXPECT_GT(changed, 1.5 * detector_options.changed_fraction) << "seed " << seed;
+  }
+  RecordProperty("lowest_changed_fraction", std::to_string(lowest));
+}
+
 TEST(Simulation, AskedPeopleAnswerWhetherTheyAreInLine) {
   // A bystander 1.2 m in front of the robot, well away from the line.
   Spec spec = Line(2);

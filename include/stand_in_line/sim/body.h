@@ -20,8 +20,9 @@
 namespace stand_in_line::sim {
 
 // Surface materials; the renderer picks albedo and texture by material.
-enum class Material { kCloth = 0, kSkin = 1, kHair = 2, kHat = 3, kBox = 4, kFloor = 5 };
-constexpr int kNumMaterials = 6;
+// kCup: the paper cup the attendant puts in the holder (white, nearly untextured).
+enum class Material { kCloth = 0, kSkin = 1, kHair = 2, kHat = 3, kBox = 4, kFloor = 5, kCup = 6 };
+constexpr int kNumMaterials = 7;
 const char* MaterialName(Material material);
 
 // Head appearance (paper Sec. 5: hats, bald heads and up-swept hairdos affect detection).

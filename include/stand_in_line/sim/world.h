@@ -30,6 +30,7 @@ struct BoxSpec {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // [m]
   Eigen::Vector3d size = Eigen::Vector3d::Ones();    // [m] full extents along the box's axes
   double yaw = 0.0;                                  // [rad] about +z
+  Material material = Material::kBox;                // kBox (walls, counters) or kCup
 };
 
 struct RayHit {
@@ -97,6 +98,7 @@ class World {
     Eigen::Vector3d center, half;
     double c, s;             // cos and sin of the yaw
     Eigen::Vector3d lo, hi;  // axis-aligned bounds in the scene frame
+    Material material;
   };
   std::vector<BoxFrame> box_frames_;  // per box, for the exact ray test
 };
