@@ -216,7 +216,7 @@ double StereoRenderer::Shade(const World& world, const Eigen::Vector3d& origin,
 }
 
 void StereoRenderer::RenderRows(const World& world, Eye eye, int row_begin, int row_end,
-                                cv::Mat* image) const {
+                                int col_begin, int col_end, cv::Mat* image) const {
   const Eigen::Isometry3d pose = EyePose(eye);
   const Eigen::Vector3d origin = pose.translation();
   const double cx = calibration_.cx - (eye == Eye::kRight ? calibration_.cx_offset : 0.0);
@@ -225,9 +225,10 @@ void StereoRenderer::RenderRows(const World& world, Eye eye, int row_begin, int 
     std::seed_seq seq{options_.seed, static_cast<uint32_t>(eye), static_cast<uint32_t>(v)};
     std::mt19937 rng(seq);
     std::normal_distribution<double> noise(0.0, 1.0);
-    auto* row = image->ptr<uint8_t>(v);
+    auto* row = image->ptr<uint8_t>(v - row_begin);
     const int n = options_.supersampling;
-    for (int u = 0; u < calibration_.width; ++u) {
+    for (int u = 0; u < col_begin; ++u) noise(rng);  // the same noise as in the whole image
+    for (int u = col_begin; u < col_end; ++u) {
       // A real pixel integrates light over its area: average n x n rays on a regular sub-grid.
       // Point sampling instead aliases fine texture at range, which locks SGBM's sub-pixel
       // disparities to whole pixels (a 4 cm depth bias at 4 m).
@@ -243,14 +244,21 @@ void StereoRenderer::RenderRows(const World& world, Eye eye, int row_begin, int 
       }
       shade /= n * n;
       const double grey = kGreyScale * shade + options_.noise_stddev * noise(rng);
-      row[u] = static_cast<uint8_t>(std::clamp(std::lround(grey), 0L, 255L));
+      row[u - col_begin] = static_cast<uint8_t>(std::clamp(std::lround(grey), 0L, 255L));
     }
   }
 }
 
 cv::Mat StereoRenderer::RenderEye(const World& world, Eye eye) const {
   cv::Mat image(calibration_.height, calibration_.width, CV_8UC1);
-  RenderRows(world, eye, 0, calibration_.height, &image);
+  RenderRows(world, eye, 0, calibration_.height, 0, calibration_.width, &image);
+  return image;
+}
+
+cv::Mat StereoRenderer::RenderEye(const World& world, Eye eye, const cv::Rect& window) const {
+  const cv::Rect w = window & cv::Rect(0, 0, calibration_.width, calibration_.height);
+  cv::Mat image(w.height, w.width, CV_8UC1);
+  if (w.area() > 0) RenderRows(world, eye, w.y, w.y + w.height, w.x, w.x + w.width, &image);
   return image;
 }
 

@@ -239,8 +239,6 @@ social::Pose2 Trial::Estimate() const {
 Trial::~Trial() = default;
 
 void Trial::Perceive(behavior::StandInLineInput* in) {
-  if (sim_->Time() + 1e-9 < next_perception_) return;
-  next_perception_ += config_->robot_loop.perception_period_s;
   const Simulation::StereoFrame frame = sim_->RenderStereo();
   const perception::DetectionResult det =
       detector_.Detect(frame.images.left, frame.images.right, frame.calibration, frame.mount);
@@ -279,12 +277,21 @@ behavior::StandInLineInput Trial::Sense() {
   in.robot = Estimate();
   in.ranges = sim_->Ranges();
   in.answer = sim_->TakeAnswer();
-  // The stereo module serves the stand-in-line behaviour (paper Figure 12): it runs while that
-  // behaviour (or the wait for the cup) is active, not during the errand's navigation legs.
+  // The camera runs at the perception period while the robot is at the line, not during the
+  // errand's navigation legs. Its frames are the stereo module's while the stand-in-line
+  // behaviour runs (paper Figure 12), the cup holder's while the errand waits for the cup; while
+  // it orders and thanks nothing looks at them, so none is rendered (a stereo pair and its
+  // detection were 10 % of a coffee run's CPU there).
+  holder_frame_ = false;
   if (script || !LinePhase()) {
     next_perception_ = sim_->Time();  // the first frame comes as soon as it is needed
-  } else {
-    Perceive(&in);
+  } else if (sim_->Time() + 1e-9 >= next_perception_) {
+    next_perception_ += config_->robot_loop.perception_period_s;
+    if (!coffee_ || coffee_->state() == behavior::CoffeeState::kStandInLine) {
+      Perceive(&in);
+    } else {
+      holder_frame_ = coffee_->state() == behavior::CoffeeState::kWaitForCup;
+    }
   }
   return in;
 }
@@ -527,9 +534,7 @@ bool Trial::Step() {
     cin.navigation_arrived = arrived_;
     cin.navigation_failed = nav_failed_;
     cin.speech_done = !sim_->Speaking();
-    if (coffee_->state() == behavior::CoffeeState::kWaitForCup && in.fresh_detection) {
-      cin.camera = sim_->RenderHolderView();
-    }
+    if (holder_frame_) cin.camera = sim_->RenderHolderView();
     const behavior::CoffeeTaskOutput out = coffee_->Step(cin);
     use_navigator_ = out.state == behavior::CoffeeState::kNavigateToCounter ||
                      out.state == behavior::CoffeeState::kNavigateBack;

@@ -86,6 +86,26 @@ TEST(StereoRenderer, DeterministicForASeed) {
   EXPECT_GT(cv::norm(a.images.left, c.images.left, cv::NORM_L1), 0.0);
 }
 
+TEST(StereoRenderer, AWindowIsThoseOfTheWholeImagesPixels) {
+  Scene scene = Scene::FromString(kOnePerson, "test.yaml");
+  World world;
+  scene.Populate(&world);
+  const StereoRenderer renderer(scene.Calibration(), scene.Mount(),
+                                RenderOptions{scene.lighting, scene.seed, 2.0, 40.0, false});
+  const cv::Mat whole = renderer.RenderEye(world, Eye::kRight);
+  for (const cv::Rect& w : {cv::Rect(250, 120, 90, 110), cv::Rect(0, 0, 640, 480)}) {
+    const cv::Mat part = renderer.RenderEye(world, Eye::kRight, w);
+    ASSERT_EQ(part.size(), w.size());
+    EXPECT_EQ(cv::norm(part, whole(w), cv::NORM_INF), 0.0) << w;
+  }
+  // Clipped to the image; a window outside it is empty.
+  const cv::Rect edge(600, 440, 100, 100);
+  const cv::Mat clipped = renderer.RenderEye(world, Eye::kRight, edge);
+  EXPECT_EQ(clipped.size(), cv::Size(40, 40));
+  EXPECT_EQ(cv::norm(clipped, whole(cv::Rect(600, 440, 40, 40)), cv::NORM_INF), 0.0);
+  EXPECT_TRUE(renderer.RenderEye(world, Eye::kRight, cv::Rect(700, 0, 10, 10)).empty());
+}
+
 TEST(StereoRenderer, PersonAppearsShiftedByTheDisparity) {
   const Rendered r = RenderText(kOnePerson);
   World world;

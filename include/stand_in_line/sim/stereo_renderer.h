@@ -58,6 +58,9 @@ class StereoRenderer {
 
   StereoImages Render(const World& world) const;
   cv::Mat RenderEye(const World& world, Eye eye) const;
+  // Only the pixels of `window` (clipped to the image): the same values as
+  // RenderEye(world, eye)(window), at the cost of the window's pixels.
+  cv::Mat RenderEye(const World& world, Eye eye, const cv::Rect& window) const;
 
   // Pose of an eye's optical frame (x right, y down, z forward) in the scene frame.
   Eigen::Isometry3d EyePose(Eye eye) const;
@@ -67,7 +70,10 @@ class StereoRenderer {
   const perception::StereoCalibration& Calibration() const { return calibration_; }
 
  private:
-  void RenderRows(const World& world, Eye eye, int row_begin, int row_end, cv::Mat* image) const;
+  // Pixels [col_begin, col_end) of rows [row_begin, row_end) into `image`, whose (0, 0) is pixel
+  // (col_begin, row_begin).
+  void RenderRows(const World& world, Eye eye, int row_begin, int row_end, int col_begin,
+                  int col_end, cv::Mat* image) const;
   double Shade(const World& world, const Eigen::Vector3d& origin,
                const Eigen::Vector3d& direction) const;
 

@@ -221,6 +221,7 @@ class Trial {
   bool ended_ = false;
 
   double next_perception_ = 0;
+  bool holder_frame_ = false;  // this cycle's camera frame is the cup holder's (wait_for_cup)
   bool arrived_ = false;
   bool entered_ = false;
   int service_ = 0;  // the service point (line) the behaviour chose
