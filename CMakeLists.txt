@@ -176,6 +176,10 @@ if(CATKIN_ENABLE_TESTING)
   foreach(launch_file ${SIL_LAUNCH_FILES})
     roslaunch_add_file_check(${launch_file})
   endforeach()
+  # The coffee-run wrapper ends when the sim dies at start-up (roslaunch alone hangs).
+  add_test(NAME coffee_run_bad_scenario
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/coffee_run_bad_scenario.sh
+      ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   # catkin_lint: package.xml and this file agree (no errors, no warnings).
   find_program(CATKIN_LINT catkin_lint)
   if(CATKIN_LINT)

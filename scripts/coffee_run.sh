@@ -30,7 +30,35 @@ export ROS_HOME="${ROS_HOME:-${build}/ros_home}"
 mkdir -p "${build}/logs" "${ROS_HOME}"
 log="${build}/logs/coffee_run.log"
 start=$(date +%s)
-roslaunch --screen stand_in_line coffee_run.launch "$@" 2>&1 | tee "${log}" || true
+# roslaunch runs in its own process group, watched: when a required node dies while roslaunch is
+# still starting the others (a bad scenario or config makes the sim exit at once), roslaunch
+# shuts down, fails to start the remaining nodes ("RLException: cannot add process ... after
+# process monitor has been shut down") and then hangs for ever (seen on roslaunch 1.15.15).
+# The watch ends it then; the node's FATAL line above says what was wrong.
+: > "${log}"
+setsid roslaunch --screen stand_in_line coffee_run.launch "$@" > >(tee -a "${log}") 2>&1 &
+launch=$!
+# Its own session does not get the terminal's Ctrl-C: pass it on.
+trap 'kill -INT -- "-${launch}" 2>/dev/null || true' INT TERM
+while kill -0 "${launch}" 2>/dev/null; do
+  if grep -q "after process monitor has been shut down" "${log}"; then
+    echo "coffee_run.sh: roslaunch failed while starting the nodes; stopping it" >&2
+    # Its children run in sessions of their own (the master it started, too): end them as well.
+    children="$(pgrep -P "${launch}" || true)"
+    kill -INT -- "-${launch}" 2>/dev/null || true
+    for _ in 1 2 3 4 5 6 7 8 9 10; do
+      kill -0 "${launch}" 2>/dev/null || break
+      sleep 1
+    done
+    kill -KILL -- "-${launch}" 2>/dev/null || true
+    for child in ${children}; do
+      kill -TERM "${child}" 2>/dev/null || true
+    done
+    break
+  fi
+  sleep 1
+done
+wait "${launch}" 2>/dev/null || true
 echo "coffee_run.sh: $(($(date +%s) - start)) s wall time"
 if grep -Eq '^order_coffee: result: delivered' "${log}"; then
   echo "coffee_run.sh: delivered"
