@@ -422,6 +422,17 @@ Simulation::StereoFrame Simulation::RenderStereo() const {
   return frame;
 }
 
+std::vector<double> Simulation::View() const {
+  const RobotPose p = base_.TruePose();
+  std::vector<double> view{p.x, p.y, p.yaw, pan_, tilt_};
+  view.reserve(view.size() + 3 * people_.size());
+  for (int i = 0; i < world_.NumPeople(); ++i) {
+    const PersonSpec& s = world_.Person(i);
+    view.insert(view.end(), {s.x, s.y, s.facing});
+  }
+  return view;
+}
+
 cv::Mat Simulation::RenderHolderView() const {
   // The holder and the cup in base_link: a small world of their own, so the view does not
   // depend on where the robot stands (its floor is the floor under the robot).

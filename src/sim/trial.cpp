@@ -239,13 +239,19 @@ social::Pose2 Trial::Estimate() const {
 Trial::~Trial() = default;
 
 void Trial::Perceive(behavior::StandInLineInput* in) {
-  const Simulation::StereoFrame frame = sim_->RenderStereo();
-  const perception::DetectionResult det =
-      detector_.Detect(frame.images.left, frame.images.right, frame.calibration, frame.mount);
+  std::vector<double> view = sim_->View();
+  if (view != detected_view_) {
+    const Simulation::StereoFrame frame = sim_->RenderStereo();
+    detected_ =
+        detector_.Detect(frame.images.left, frame.images.right, frame.calibration, frame.mount);
+    detected_camera_offset_ = frame.camera_offset;
+    detected_view_ = std::move(view);
+  }
+  const perception::DetectionResult& det = detected_;
   const social::Pose2 pose = Estimate();  // the robot's own estimate of where it stands
   // The detector's frame: the floor under the left camera, axes along base_link.
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  const double ox = frame.camera_offset.x(), oy = frame.camera_offset.y();
+  const double ox = detected_camera_offset_.x(), oy = detected_camera_offset_.y();
   in->people.clear();
   for (const perception::DetectedPerson& p : det.people) {
     if (std::hypot(p.x, p.y) > config_->robot_loop.max_detection_range_m) continue;
@@ -253,7 +259,7 @@ void Trial::Perceive(behavior::StandInLineInput* in) {
         perception::Transformed(p, pose.x + c * ox - s * oy, pose.y + s * ox + c * oy, pose.yaw));
   }
   in->fresh_detection = true;
-  in->detection_time = frame.time;
+  in->detection_time = sim_->Time();  // the frame's time (RenderStereo's)
   if (state_.find("look") != std::string::npos) {
     std::string seen = "detected " + std::to_string(in->people.size()) + ":";
     for (const auto& p : in->people) {

@@ -366,6 +366,44 @@ TEST(Simulation, AskedPeopleAnswerWhetherTheyAreInLine) {
   EXPECT_EQ(sim3->TakeAnswer(), behavior::Answer::kNone);
 }
 
+TEST(Simulation, TheSameViewRendersTheSameImagesAndAnyMotionChangesIt) {
+  // What the trial's frame reuse rests on: View() equal -> identical images, and every motion
+  // that changes the images (people, the robot, the head) changes View().
+  Spec spec = Line(2);
+  spec.robot_start = "[33.9, 6.5, -1.5708]";
+  const auto sim = Make(Parse(spec));
+  const std::vector<double> view = sim->View();
+  const Simulation::StereoFrame before = sim->RenderStereo();
+  Advance(sim.get(), 1.0);  // the head is being served (for 1000 s): nobody moves, nor the robot
+  ASSERT_EQ(sim->View(), view);
+  const Simulation::StereoFrame after = sim->RenderStereo();
+  EXPECT_EQ(cv::norm(before.images.left, after.images.left, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(before.images.right, after.images.right, cv::NORM_INF), 0.0);
+
+  sim->CommandPanTilt(0.2, 0.0);
+  sim->Step();
+  EXPECT_NE(sim->View(), view) << "the head turned";
+  sim->CommandPanTilt(0.0, 0.0);
+  Advance(sim.get(), 1.0);
+  ASSERT_EQ(sim->View(), view);
+  sim->Command(0.1, 0.0);
+  sim->Step();
+  EXPECT_NE(sim->View(), view) << "the robot moved";
+
+  // A person walking (the served head leaves) changes it too.
+  Spec served = Line(2, "[3, 3]");
+  served.robot_start = spec.robot_start;
+  const auto still = Make(Parse(served));
+  const std::vector<double> start = still->View();
+  bool moved = false;
+  for (int i = 0; i < 50 && !moved; ++i) {  // 5 s: past the service time
+    still->Step();
+    moved = still->View() != start;
+  }
+  EXPECT_TRUE(moved);
+  EXPECT_LT(still->crowd(0).LineOrder().size(), 2u) << "the head was served and left";
+}
+
 TEST(Simulation, RenderedStereoShowsTheLineWhereItStands) {
   // The robot views a line of three from the side, ~2 m away, facing it.
   Spec spec = Line(3);

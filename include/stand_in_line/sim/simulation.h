@@ -133,6 +133,11 @@ class Simulation {
     double time = 0;
   };
   StereoFrame RenderStereo() const;
+  // Everything RenderStereo's images depend on that changes while the world runs: the robot's
+  // true pose, pan and tilt, and every person's pose. Equal views give identical images (the
+  // renderer's noise is seeded per pixel row, not per frame), so a consumer may keep the frame
+  // (and what it made of it) while the view stays the same.
+  std::vector<double> View() const;
   // The left camera's view of the robot's own cup holder (and the cup once it is there), at
   // the head's current pan and tilt.
   cv::Mat RenderHolderView() const;

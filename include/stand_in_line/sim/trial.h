@@ -221,6 +221,11 @@ class Trial {
   bool ended_ = false;
 
   double next_perception_ = 0;
+  // The last stereo frame's view and detection: while the robot and everyone stand still (most
+  // of a wait in line), the same view gives the same images, so they are not rendered again.
+  std::vector<double> detected_view_;
+  perception::DetectionResult detected_;
+  Eigen::Vector2d detected_camera_offset_ = Eigen::Vector2d::Zero();
   bool holder_frame_ = false;  // this cycle's camera frame is the cup holder's (wait_for_cup)
   bool arrived_ = false;
   bool entered_ = false;
