@@ -222,6 +222,20 @@
     <child link="camera_right"/>
     <origin xyz="0.05 -0.10 0.05" rpy="0 0 0"/>
   </joint>
+  <!-- Their optical frames (the ROS camera convention: z along the optical axis, x right, y down):
+       the frames of the images and camera_info the sim publishes. -->
+  <link name="camera_left_optical"/>
+  <joint name="camera_left_optical_joint" type="fixed">
+    <parent link="camera_left"/>
+    <child link="camera_left_optical"/>
+    <origin xyz="0 0 0" rpy="-1.5707963267948966 0 -1.5707963267948966"/>
+  </joint>
+  <link name="camera_right_optical"/>
+  <joint name="camera_right_optical_joint" type="fixed">
+    <parent link="camera_right"/>
+    <child link="camera_right_optical"/>
+    <origin xyz="0 0 0" rpy="-1.5707963267948966 0 -1.5707963267948966"/>
+  </joint>
 
   <!-- Cup holder on the front of the base, in view when the head tilts down. -->
   <link name="cup_holder">

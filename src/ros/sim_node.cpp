@@ -376,13 +376,15 @@ void SimNode::PublishCameras() {
                              left_info_pub_.getNumSubscribers() > 0;
   if (stereo_enabled_ && stereo_wanted) {
     const Simulation::StereoFrame frame = sim_->RenderStereo();
-    left_pub_.publish(ToRos(frame.images.left, Header(stamp, "camera_left")));
-    right_pub_.publish(ToRos(frame.images.right, Header(stamp, "camera_right")));
-    left_info_pub_.publish(ToRos(frame.calibration.LeftInfo(), Header(stamp, "camera_left")));
-    right_info_pub_.publish(ToRos(frame.calibration.RightInfo(), Header(stamp, "camera_right")));
+    left_pub_.publish(ToRos(frame.images.left, Header(stamp, "camera_left_optical")));
+    right_pub_.publish(ToRos(frame.images.right, Header(stamp, "camera_right_optical")));
+    left_info_pub_.publish(
+        ToRos(frame.calibration.LeftInfo(), Header(stamp, "camera_left_optical")));
+    right_info_pub_.publish(
+        ToRos(frame.calibration.RightInfo(), Header(stamp, "camera_right_optical")));
   }
   if (sim_->Tilt() >= holder_view_tilt_rad_ && holder_pub_.getNumSubscribers() > 0) {
-    holder_pub_.publish(ToRos(sim_->RenderHolderView(), Header(stamp, "camera_left")));
+    holder_pub_.publish(ToRos(sim_->RenderHolderView(), Header(stamp, "camera_left_optical")));
   }
 }
 

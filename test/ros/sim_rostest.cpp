@@ -125,7 +125,7 @@ TEST_F(SimTest, PublishesClockAndSensors) {
   EXPECT_EQ(left_->encoding, "mono8");
   EXPECT_EQ(left_->width, 320u);
   EXPECT_EQ(left_->height, 240u);
-  EXPECT_EQ(left_->header.frame_id, "camera_left");
+  EXPECT_EQ(left_->header.frame_id, "camera_left_optical");
   EXPECT_LT(right_info_->P[3], 0.0);  // Tx = -fx * baseline
 }
 

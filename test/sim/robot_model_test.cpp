@@ -8,6 +8,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include "stand_in_line/common/options.h"
 
@@ -98,6 +99,32 @@ TEST(RobotModel, StereoCamerasTwentyCentimetresApartOnTheHead) {
   EXPECT_GT(left.translation().y(), right.translation().y());  // left is +y (REP-103)
   EXPECT_NEAR(left.translation().z(), 1.35, 0.1);
   EXPECT_TRUE(left.linear().isApprox(Eigen::Matrix3d::Identity()));
+}
+
+TEST(RobotModel, OpticalFramesLookAlongTheCameraAxis) {
+  // The images' frames (ROS camera convention): z = the camera body's x (forward), x = its -y
+  // (right), y = its -z (down).
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(kUrdf);
+  ASSERT_TRUE(model);
+  for (const std::string side : {"left", "right"}) {
+    const urdf::JointConstSharedPtr joint = model->getJoint("camera_" + side + "_optical_joint");
+    ASSERT_TRUE(joint) << side;
+    EXPECT_EQ(joint->parent_link_name, "camera_" + side);
+    EXPECT_EQ(joint->child_link_name, "camera_" + side + "_optical");
+    const urdf::Pose& pose = joint->parent_to_joint_origin_transform;
+    EXPECT_NEAR(pose.position.x * pose.position.x + pose.position.y * pose.position.y +
+                    pose.position.z * pose.position.z,
+                0.0, 1e-18);
+    const auto expect = [&](const urdf::Vector3& axis, double x, double y, double z) {
+      const urdf::Vector3 v = pose.rotation * axis;
+      EXPECT_NEAR(v.x, x, 1e-9) << side;
+      EXPECT_NEAR(v.y, y, 1e-9) << side;
+      EXPECT_NEAR(v.z, z, 1e-9) << side;
+    };
+    expect(urdf::Vector3(0, 0, 1), 1, 0, 0);
+    expect(urdf::Vector3(1, 0, 0), 0, -1, 0);
+    expect(urdf::Vector3(0, 1, 0), 0, 0, -1);
+  }
 }
 
 TEST(RobotModel, PanTurnsAndTiltPitchesTheCameras) {

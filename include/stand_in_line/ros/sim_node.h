@@ -18,8 +18,10 @@
 //                                                   reads max_range
 //   bump                      std_msgs/Bool         a bump panel is in contact
 //   stereo/left/image_rect, stereo/right/image_rect  sensor_msgs/Image mono8, the rectified pair
-//   stereo/left/camera_info, stereo/right/camera_info  sensor_msgs/CameraInfo, frames camera_left
-//                             and camera_right; at ~camera_rate_hz (sim time) while stereo/enable
+//   stereo/left/camera_info, stereo/right/camera_info  sensor_msgs/CameraInfo; images and infos in
+//                             the URDF's optical frames camera_left_optical and
+//                             camera_right_optical (z forward, x right, y down); at
+//                             ~camera_rate_hz (sim time) while stereo/enable
 //                             is true and an image has a subscriber (a frame costs ~90 ms)
 //   cup_holder/image_raw      sensor_msgs/Image mono8, the left camera's view of the cup holder,
 //                             at ~camera_rate_hz while the head's tilt is at or below
