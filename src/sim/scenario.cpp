@@ -1,5 +1,6 @@
 #include "stand_in_line/sim/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -124,6 +125,51 @@ std::string ResolveMap(const OptionReader& reader, const std::string& map,
        "no such file '" + map + "' (relative to " + base.string() + " or the package root)");
 }
 
+// A line that `feeds` servers waits at its own pose and is served at each listed point, which is
+// then no line of its own: it must not be the line itself, have people of its own, feed others
+// or be fed by a second line (whose head would then go to a till someone else's head owns).
+void ValidateFeeds(const OptionReader& reader, const Scenario& sc) {
+  const auto key = [&reader](size_t i, const std::string& what) {
+    return reader.KeyPath("service_points") + "[" + std::to_string(i) + "]." + what;
+  };
+  std::vector<int> fed_by(sc.service_points.size(), -1);
+  for (size_t i = 0; i < sc.service_points.size(); ++i) {
+    const ServicePointSpec& sp = sc.service_points[i];
+    for (const std::string& f : sp.feeds) {
+      const int j = sc.FindServicePoint(f);
+      if (j < 0) throw OptionError(key(i, "feeds") + ": no service point named '" + f + "'");
+      const ServicePointSpec& server = sc.service_points[j];
+      if (j == static_cast<int>(i)) {
+        throw OptionError(key(i, "feeds") + ": '" + f +
+                          "' is this service point itself (the line waits here and is served "
+                          "at the points it feeds)");
+      }
+      if (fed_by[j] == static_cast<int>(i)) {
+        throw OptionError(key(i, "feeds") + ": '" + f + "' is listed twice");
+      }
+      if (fed_by[j] >= 0) {
+        throw OptionError(key(i, "feeds") + ": '" + f + "' is already fed by '" +
+                          sc.service_points[fed_by[j]].name + "'");
+      }
+      if (server.people_in_line != 0) {
+        throw OptionError(key(i, "feeds") + ": '" + f + "' has people_in_line " +
+                          std::to_string(server.people_in_line) +
+                          "; a fed server has no line of its own (people_in_line: 0)");
+      }
+      if (server.service_time_given) {
+        throw OptionError(key(i, "feeds") + ": '" + f +
+                          "' gives service_time_s; a fed server's customers take the line's "
+                          "service_time_s");
+      }
+      if (!server.feeds.empty()) {
+        throw OptionError(key(i, "feeds") + ": '" + f +
+                          "' feeds servers itself; a fed server cannot feed others");
+      }
+      fed_by[j] = static_cast<int>(i);
+    }
+  }
+}
+
 Scenario Read(OptionReader reader, const std::string& base_dir) {
   Scenario sc;
   if (!reader.Has("map")) Fail(reader, "map", "required");
@@ -168,6 +214,7 @@ Scenario Read(OptionReader reader, const std::string& base_dir) {
       if (!(t[0] > 0.0) || t[0] > t[1]) Fail(r, "service_time_s", "needs 0 < min <= max");
       sp.service_time_min_s = t[0];
       sp.service_time_max_s = t[1];
+      sp.service_time_given = true;
     }
     r.Get("feeds", &sp.feeds);
     r.Get("backwards", &sp.backwards);
@@ -180,14 +227,7 @@ Scenario Read(OptionReader reader, const std::string& base_dir) {
     sc.service_points.push_back(sp);
   });
   if (sc.service_points.empty()) Fail(reader, "service_points", "needs at least one");
-  for (size_t i = 0; i < sc.service_points.size(); ++i) {
-    for (const std::string& f : sc.service_points[i].feeds) {
-      if (sc.FindServicePoint(f) < 0) {
-        throw OptionError(reader.KeyPath("service_points") + "[" + std::to_string(i) +
-                          "].feeds: no service point named '" + f + "'");
-      }
-    }
-  }
+  ValidateFeeds(reader, sc);
 
   {
     OptionReader a = reader.Child("arrivals");
@@ -297,6 +337,30 @@ int Scenario::FindServicePoint(const std::string& name) const {
     if (service_points[i].name == name) return static_cast<int>(i);
   }
   return -1;
+}
+
+bool Scenario::IsFed(int index) const {
+  const std::string& name = service_points.at(index).name;
+  for (const ServicePointSpec& sp : service_points) {
+    if (std::find(sp.feeds.begin(), sp.feeds.end(), name) != sp.feeds.end()) return true;
+  }
+  return false;
+}
+
+std::vector<int> Scenario::Lines() const {
+  std::vector<int> lines;
+  for (int i = 0; i < static_cast<int>(service_points.size()); ++i) {
+    if (!IsFed(i)) lines.push_back(i);
+  }
+  return lines;
+}
+
+std::vector<int> Scenario::Servers(int index) const {
+  std::vector<int> servers;
+  for (const std::string& f : service_points.at(index).feeds) {
+    servers.push_back(FindServicePoint(f));
+  }
+  return servers;
 }
 
 Scenario Scenario::Load(const std::string& path) {

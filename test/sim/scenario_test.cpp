@@ -22,9 +22,11 @@ service_points:
     line_path: [[34.0, 4.5], [31.0, 4.5], [30.0, 3.0]]
     people_in_line: 3
     service_time_s: [8, 25]
-    feeds: [kiosk, kiosk2]
+    feeds: [kiosk2, kiosk3]
   - name: kiosk2
     pose: [34.9, 2.5, 0.0]
+  - name: kiosk3
+    pose: [34.9, 5.5, 0.0]
 arrivals: {rate_per_min: 1.0, start_s: 5}
 bystanders: [[32.0, 6.0, 1.57], [25.0, 2.0, 0.0]]
 people: {height_m: [1.55, 1.95], girth: [0.9, 1.15], backward_fraction: 0.1,
@@ -60,7 +62,7 @@ TEST(Scenario, ReadsEveryKey) {
   const Scenario s = Parse(Full());
   EXPECT_EQ(s.map_path, kSource + "/data/maps/foyer.yaml");
   EXPECT_EQ(s.map.Width(), 800);
-  ASSERT_EQ(s.service_points.size(), 2u);
+  ASSERT_EQ(s.service_points.size(), 3u);
   const ServicePointSpec& k = s.service_points[0];
   EXPECT_EQ(k.name, "kiosk");
   EXPECT_DOUBLE_EQ(k.pose.x, 34.9);
@@ -70,7 +72,13 @@ TEST(Scenario, ReadsEveryKey) {
   EXPECT_EQ(k.people_in_line, 3);
   EXPECT_DOUBLE_EQ(k.service_time_min_s, 8);
   EXPECT_DOUBLE_EQ(k.service_time_max_s, 25);
-  EXPECT_EQ(k.feeds, (std::vector<std::string>{"kiosk", "kiosk2"}));
+  EXPECT_EQ(k.feeds, (std::vector<std::string>{"kiosk2", "kiosk3"}));
+  EXPECT_FALSE(s.IsFed(0));
+  EXPECT_TRUE(s.IsFed(1));
+  EXPECT_TRUE(s.IsFed(2));
+  EXPECT_EQ(s.Lines(), std::vector<int>{0});  // the fed tills are no lines
+  EXPECT_EQ(s.Servers(0), (std::vector<int>{1, 2}));
+  EXPECT_TRUE(s.Servers(1).empty());
   const ServicePointSpec& k2 = s.service_points[1];
   EXPECT_NEAR(k2.line_direction, M_PI, 1e-12);  // default: away from the counter
   EXPECT_EQ(k2.people_in_line, 0);
@@ -130,8 +138,8 @@ TEST(Scenario, BadValuesNameTheKey) {
          "unknown option key");
   expect(With("service_time_s: [8, 25]", "service_time_s: [25, 8]"),
          "service_points[0].service_time_s", "0 < min <= max");
-  expect(With("feeds: [kiosk, kiosk2]", "feeds: [kiosk, kiosk3]"), "service_points[0].feeds",
-         "kiosk3");
+  expect(With("feeds: [kiosk2, kiosk3]", "feeds: [kiosk2, kiosk4]"), "service_points[0].feeds",
+         "kiosk4");
   expect(With("  - name: kiosk2", "  - name: kiosk"), "service_points[1].name", "duplicate");
   expect(With("pose: [34.9, 4.5, 0.0]", "pose: [35.9, 4.5, 0.0]"), "service_points[0].pose",
          "not on free floor");
@@ -160,6 +168,31 @@ TEST(Scenario, BadValuesNameTheKey) {
   expect(With("seed: 7", "sead: 7"), "sead", "unknown option key");
   expect("map: data/maps/foyer.yaml\nservice_points: []\nrobot: {start: [4, 16.5, 0]}\n",
          "service_points", "at least one");
+}
+
+TEST(Scenario, BadFeedsNameTheKey) {
+  // A line that feeds servers waits at its own pose; each server is a service point of its own
+  // with nobody in line, no feeds and no service time of its own, fed by this line only.
+  auto expect = [](const std::string& text, const std::string& key, const std::string& what) {
+    const std::string msg = ErrorOf(text);
+    EXPECT_NE(msg.find("s.yaml: " + key + ": "), std::string::npos) << key << " -> " << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << key << " -> " << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  };
+  const std::string kiosk2 = "  - name: kiosk2\n    pose: [34.9, 2.5, 0.0]\n";
+  expect(With("feeds: [kiosk2, kiosk3]", "feeds: [kiosk, kiosk2]"), "service_points[0].feeds",
+         "'kiosk' is this service point itself");
+  expect(With("feeds: [kiosk2, kiosk3]", "feeds: [kiosk2, kiosk2]"), "service_points[0].feeds",
+         "'kiosk2' is listed twice");
+  expect(With(kiosk2, kiosk2 + "    people_in_line: 1\n"), "service_points[0].feeds",
+         "'kiosk2' has people_in_line 1");
+  expect(With(kiosk2, kiosk2 + "    feeds: [kiosk3]\n"), "service_points[0].feeds",
+         "'kiosk2' feeds servers itself");
+  expect(With(kiosk2, kiosk2 + "    service_time_s: [5, 10]\n"), "service_points[0].feeds",
+         "'kiosk2' gives service_time_s");
+  expect(With("arrivals:",
+              "  - name: post2\n    pose: [30.0, 3.0, 0.0]\n    feeds: [kiosk3]\narrivals:"),
+         "service_points[3].feeds", "'kiosk3' is already fed by 'kiosk'");
 }
 
 TEST(Scenario, MissingMapImageIsOneClearLine) {

@@ -14,8 +14,16 @@
 //       line_path: [[x, y], ...]   # optional polyline the line follows, >= 2 points
 //       people_in_line: 3          # optional, 0..20, default 0
 //       service_time_s: [8, 25]    # optional uniform range, 0 < lo <= hi; default [8, 25]
-//       feeds: [kiosk, kiosk2]     # optional: the servers this line feeds (names of service
-//       points)
+//       feeds: [kiosk, kiosk2]     # optional: this is one line feeding several servers (a
+//                                  # bank's queue): its head waits at `pose` (a "wait here"
+//                                  # spot, no counter) and is served at whichever of the named
+//                                  # service points frees first, then leaves sideways. Each
+//                                  # name must be another service point with people_in_line 0
+//                                  # and no feeds of its own, fed by this line only; a fed point
+//                                  # is then no line of its own (arrivals never join it, the
+//                                  # robot never chooses it) and only its pose counts; the
+//                                  # line's service_time_s is each customer's time at a server
+//                                  # (a fed point giving service_time_s is an error)
 //       backwards: [1]             # optional: which of the people_in_line (0 = the head) stand
 //                                  # facing away from the one ahead, in addition to those drawn
 //                                  # with people.backward_fraction
@@ -62,8 +70,9 @@ struct ServicePointSpec {
   int people_in_line = 0;
   double service_time_min_s = 8.0;
   double service_time_max_s = 25.0;
-  std::vector<std::string> feeds;  // empty = feeds only itself
-  std::vector<int> backwards;      // indices into the initial people (0 = head)
+  bool service_time_given = false;  // service_time_s was in the file (a fed point must not)
+  std::vector<std::string> feeds;   // servers this line feeds; empty = served at its own pose
+  std::vector<int> backwards;       // indices into the initial people (0 = head)
 };
 
 struct ArrivalSpec {
@@ -100,6 +109,12 @@ struct Scenario {
 
   // Index of the service point named `name`, or -1.
   int FindServicePoint(const std::string& name) const;
+  // Whether service point `index` is a server another line feeds (then it is no line itself).
+  bool IsFed(int index) const;
+  // The service points that are lines people stand in (not fed), ascending.
+  std::vector<int> Lines() const;
+  // The service points line `index` feeds, in its `feeds` order (empty: served at its pose).
+  std::vector<int> Servers(int index) const;
 
   // Reads a scenario file; throws OptionError naming the file and the key.
   static Scenario Load(const std::string& path);
