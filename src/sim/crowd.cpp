@@ -105,7 +105,7 @@ void Crowd::SetRobot(std::optional<social::Pose2> robot_pose, bool robot_in_line
                      double robot_radius) {
   robot_pose_ = robot_pose;
   robot_radius_ = std::max(0.0, robot_radius);
-  robot_in_line_ = robot_in_line && robot_pose.has_value();
+  robot_in_line_ = robot_in_line && robot_pose.has_value() && !robot_server_;
   robot_place_ = std::clamp(robot_place, 0, static_cast<int>(line_.size()));
 }
 
@@ -235,7 +235,7 @@ void Crowd::Step(double t, double dt) {
       const social::Pose2& service = line_geometry_.service;
       WalkTowards(&m, Position(service), service.yaw, dt);
       const double dist = std::hypot(m.spec.x - service.x, m.spec.y - service.y);
-      if (serving_on_ && !m.serving && dist < kArrived) {
+      if (line_geometry_.servers.empty() && serving_on_ && !m.serving && dist < kArrived) {
         m.serving = true;
         m.service_end = t_end + Uniform(options_.service_time_min_s, options_.service_time_max_s);
       }
@@ -246,16 +246,15 @@ void Crowd::Step(double t, double dt) {
     ahead = social::Pose2{m.spec.x, m.spec.y, m.spec.facing};
   }
 
-  // The served head leaves.
-  if (!order.empty() && order[0] >= 0) {
+  // The served head leaves; with servers, the waiting head goes to a free one.
+  if (!line_geometry_.servers.empty()) {
+    Dispatch(order);
+  } else if (!order.empty() && order[0] >= 0) {
     Member& head = people_[order[0]];
     if (head.serving && t_end >= head.service_end - 1e-9) {  // (sums of dt round down)
       head.serving = false;
       head.role = Role::kLeaving;
-      const double dir = line_geometry_.direction;
-      head.exit = Position(line_geometry_.service) +
-                  options_.leave_distance_m * (line_geometry_.leave_side >= 0 ? 1.0 : -1.0) *
-                      Eigen::Vector2d(-std::sin(dir), std::cos(dir));
+      head.exit = ExitFrom(Position(line_geometry_.service), line_geometry_.leave_side);
       line_.erase(line_.begin());
       if (robot_in_line_ && robot_place_ > 0) --robot_place_;
     }
@@ -270,6 +269,8 @@ void Crowd::Step(double t, double dt) {
         m.spec.x = kGoneDistance + 2.0 * i;
         m.spec.y = kGoneDistance;
       }
+    } else if (m.role == Role::kAtServer) {
+      StepAtServer(&m, t_end, dt);
     } else if (m.role == Role::kBystander && options_.bystander_turn_rate_hz > 0 && dt > 0) {
       const double p = 1.0 - std::exp(-options_.bystander_turn_rate_hz * dt);
       if (Uniform(0.0, 1.0) < p) {
@@ -280,9 +281,84 @@ void Crowd::Step(double t, double dt) {
   }
 }
 
+Eigen::Vector2d Crowd::ExitFrom(const Eigen::Vector2d& at, int side) const {
+  const double dir = line_geometry_.direction;
+  return at + options_.leave_distance_m * (side >= 0 ? 1.0 : -1.0) *
+                  Eigen::Vector2d(-std::sin(dir), std::cos(dir));
+}
+
+int Crowd::ServerLeaveSide(int server) const {
+  const Eigen::Vector2d offset =
+      Position(line_geometry_.servers[server]) - Position(line_geometry_.service);
+  const double dir = line_geometry_.direction;
+  const double across = offset.dot(Eigen::Vector2d(-std::sin(dir), std::cos(dir)));
+  if (std::abs(across) < 1e-6) return line_geometry_.leave_side;
+  return across > 0 ? 1 : -1;
+}
+
+void Crowd::Dispatch(const std::vector<int>& order) {
+  // Only a person waiting at the wait spot goes (the robot at the head waits for its own turn).
+  if (!serving_on_ || order.empty() || order[0] < 0) return;
+  Member& head = people_[order[0]];
+  const social::Pose2& wait = line_geometry_.service;
+  if (std::hypot(head.spec.x - wait.x, head.spec.y - wait.y) >= kArrived) return;
+  for (int s = 0; s < NumServers(); ++s) {
+    if (!ServerFree(s)) continue;
+    head.role = Role::kAtServer;
+    head.server = s;
+    line_.erase(line_.begin());
+    if (robot_in_line_ && robot_place_ > 0) --robot_place_;
+    return;
+  }
+}
+
+void Crowd::StepAtServer(Member* m, double t_end, double dt) {
+  const social::Pose2& server = line_geometry_.servers[m->server];
+  WalkTowards(m, Position(server), server.yaw, dt);
+  if (!m->serving) {
+    if (serving_on_ && std::hypot(m->spec.x - server.x, m->spec.y - server.y) < kArrived) {
+      m->serving = true;
+      m->service_end = t_end + Uniform(options_.service_time_min_s, options_.service_time_max_s);
+    }
+  } else if (t_end >= m->service_end - 1e-9) {  // (sums of dt round down)
+    m->serving = false;
+    m->role = Role::kLeaving;
+    m->exit = ExitFrom(Position(server), ServerLeaveSide(m->server));
+    m->server = -1;
+  }
+}
+
+void Crowd::SetRobotAtServer(std::optional<int> server) {
+  if (server && (*server < 0 || *server >= NumServers())) {
+    throw std::out_of_range("Crowd::SetRobotAtServer: no server " + std::to_string(*server));
+  }
+  robot_server_ = server;
+  if (server) {
+    robot_in_line_ = false;
+    robot_place_ = 0;
+  }
+}
+
+bool Crowd::ServerFree(int server) const {
+  if (server < 0 || server >= NumServers()) {
+    throw std::out_of_range("Crowd::ServerFree: no server " + std::to_string(server));
+  }
+  if (robot_server_ == server) return false;
+  for (const Member& m : people_) {
+    if (m.role == Role::kAtServer && m.server == server) return false;
+  }
+  return true;
+}
+
+int Crowd::ServerOf(int index) const {
+  const Member& m = At(index);
+  return m.role == Role::kAtServer ? m.server : -1;
+}
+
 void Crowd::SetServing(bool on, double t) {
   serving_on_ = on;
-  if (!on || line_.empty() || robot_in_line_) return;
+  // With servers nobody is served at the wait spot: Step sends the head to a server.
+  if (!on || line_.empty() || robot_in_line_ || !line_geometry_.servers.empty()) return;
   Member& head = people_[line_.front()];
   const social::Pose2& service = line_geometry_.service;
   if (!head.serving && std::hypot(head.spec.x - service.x, head.spec.y - service.y) < kArrived) {

@@ -1,6 +1,8 @@
 #include "stand_in_line/sim/crowd.h"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -193,6 +195,130 @@ TEST(CrowdTest, PersonBehindRobotKeepsTheirDistanceFromIt) {
   crowd.SetRobot(robot, false, 0);
   Advance(&crowd, &t, 10.0);
   ExpectSettledBehind(crowd, crowd.Pose(0), behind, o);
+}
+
+// One line feeding two servers (a bank's queue): the head waits at (5, 0), the servers stand
+// 1.5 m on, 1 m to either side of the line's axis, facing the counter (+x).
+ServiceLine FedLine() {
+  ServiceLine line = Line();
+  line.servers = {{6.5, 1.0, 0.0}, {6.5, -1.0, 0.0}};
+  return line;
+}
+
+double Dist(const social::Pose2& a, const social::Pose2& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+
+TEST(CrowdTest, HeadGoesToAFreeServerAndTheNextMovesUpToTheWaitSpot) {
+  const CrowdOptions o = LongService();
+  const ServiceLine line = FedLine();
+  Crowd crowd(o, social::PersonalSpace::Default(), line, 3);
+  for (int i = 0; i < 3; ++i) crowd.AddToLine(At(5.0 - 0.8 * i, 0.0));
+  EXPECT_EQ(crowd.NumServers(), 2);
+  EXPECT_TRUE(crowd.ServerFree(0));
+  EXPECT_TRUE(crowd.ServerFree(1));
+  double t = 0;
+  Advance(&crowd, &t, 10.0);
+  // The first two are served at the two servers, one each, at the same time.
+  EXPECT_EQ(crowd.ServerOf(0), 0);
+  EXPECT_EQ(crowd.ServerOf(1), 1);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT(Dist(crowd.Pose(i), line.servers[i]), kTol) << "person " << i;
+    EXPECT_NEAR(crowd.Pose(i).yaw, 0.0, 1e-9) << "person " << i;  // facing the counter
+    EXPECT_TRUE(crowd.IsBeingServed(i)) << "person " << i;
+    EXPECT_FALSE(crowd.ServerFree(i));
+  }
+  // They left the line; the third waits at the wait spot, not served there.
+  ASSERT_EQ(crowd.LineOrder(), std::vector<int>{2});
+  EXPECT_LT(Dist(crowd.Pose(2), line.service), kTol);
+  EXPECT_FALSE(crowd.IsBeingServed(2));
+  EXPECT_EQ(crowd.ServerOf(2), -1);
+  EXPECT_THROW(crowd.ServerFree(2), std::out_of_range);
+}
+
+TEST(CrowdTest, NobodyWalksToABusyServer) {
+  // Both servers busy for 1000 s: the one waiting stays at the wait spot all along.
+  Crowd crowd(LongService(), social::PersonalSpace::Default(), FedLine(), 4);
+  for (int i = 0; i < 3; ++i) crowd.AddToLine(At(5.0 - 0.8 * i, 0.0));
+  double t = 0;
+  for (int step = 0; step < static_cast<int>(120.0 / kDt); ++step) {
+    crowd.Step(t, kDt);
+    t += kDt;
+    ASSERT_EQ(crowd.ServerOf(2), -1) << "t = " << t;
+    // Never past the wait spot, never off the line's axis towards a server (at y = +-1).
+    ASSERT_LE(crowd.Pose(2).x, 5.0 + kTol);
+    ASSERT_LT(std::abs(crowd.Pose(2).y), kTol);
+  }
+  EXPECT_LT(Dist(crowd.Pose(2), FedLine().service), kTol);
+
+  // The robot at a server keeps it busy too: with server 0 taken by the robot, the head goes
+  // to server 1.
+  Crowd other(LongService(), social::PersonalSpace::Default(), FedLine(), 4);
+  other.AddToLine(At(5.0, 0.0));
+  other.AddToLine(At(4.2, 0.0));
+  other.SetRobotAtServer(0);
+  EXPECT_FALSE(other.ServerFree(0));
+  t = 0;
+  Advance(&other, &t, 10.0);
+  EXPECT_EQ(other.ServerOf(0), 1);
+  EXPECT_EQ(other.ServerOf(1), -1);
+  EXPECT_LT(Dist(other.Pose(1), FedLine().service), kTol);  // waits: no server is free
+  EXPECT_THROW(other.SetRobotAtServer(2), std::out_of_range);
+}
+
+TEST(CrowdTest, ServedAtServersTheyLeaveSidewaysAndTheNextTakesTheFreedServer) {
+  CrowdOptions o;
+  o.service_time_min_s = 5.0;
+  o.service_time_max_s = 5.0;
+  const ServiceLine line = FedLine();
+  Crowd crowd(o, social::PersonalSpace::Default(), line, 8);
+  for (int i = 0; i < 3; ++i) crowd.AddToLine(At(5.0 - 0.8 * i, 0.0));
+  double t = 0;
+  bool both = false;                   // two served at the same time
+  double min_y0 = 1e9, max_y1 = -1e9;  // from their service on
+  bool served0 = false, served1 = false;
+  int third_server = -1;
+  for (int step = 0; step < static_cast<int>(20.0 / kDt); ++step) {
+    crowd.Step(t, kDt);
+    t += kDt;
+    both = both || (crowd.IsBeingServed(0) && crowd.IsBeingServed(1));
+    served0 = served0 || crowd.IsBeingServed(0);
+    served1 = served1 || crowd.IsBeingServed(1);
+    if (served0 && !crowd.IsGone(0)) min_y0 = std::min(min_y0, crowd.Pose(0).y);
+    if (served1 && !crowd.IsGone(1)) max_y1 = std::max(max_y1, crowd.Pose(1).y);
+    if (third_server < 0) third_server = crowd.ServerOf(2);
+  }
+  EXPECT_TRUE(both);
+  // Each left away from the line's axis (server 0 is at +y, server 1 at -y), so neither crossed
+  // the other server.
+  EXPECT_TRUE(crowd.IsGone(0));
+  EXPECT_TRUE(crowd.IsGone(1));
+  EXPECT_GT(min_y0, 0.5);
+  EXPECT_LT(max_y1, -0.5);
+  // The third went to a server once one freed, and was served there.
+  EXPECT_GE(third_server, 0);
+  EXPECT_TRUE(crowd.LineOrder().empty());
+}
+
+TEST(CrowdTest, RobotAtTheHeadOfAFedLineWaitsForItsOwnTurn) {
+  // The robot stands at the wait spot as the head: the person behind keeps their distance from
+  // it and does not walk past it to a free server.
+  const CrowdOptions o = LongService();
+  Crowd crowd(o, social::PersonalSpace::Default(), FedLine(), 6);
+  const int behind = crowd.AddToLine(At(3.0, 0.0));
+  const social::Pose2 robot{5.0, 0.0, 0.0};
+  crowd.SetRobot(robot, true, 0, 0.3);
+  double t = 0;
+  Advance(&crowd, &t, 10.0);
+  EXPECT_EQ(crowd.ServerOf(behind), -1);
+  EXPECT_TRUE(crowd.ServerFree(0));
+  ExpectSettledBehind(crowd, robot, behind, o);
+  // The robot leaves for server 0: the person moves up to the wait spot and goes to server 1.
+  crowd.SetRobotAtServer(0);
+  crowd.SetRobot(FedLine().servers[0], true, 0, 0.3);  // in line: ignored while at a server
+  Advance(&crowd, &t, 10.0);
+  EXPECT_EQ(crowd.ServerOf(behind), 1);
+  EXPECT_TRUE(crowd.IsBeingServed(behind));
 }
 
 TEST(CrowdTest, BentPathIsFollowed) {

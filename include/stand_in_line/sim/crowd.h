@@ -4,6 +4,9 @@
 // one ahead between their closest and farthest personal-space distance (a person-to-person
 // fraction of the way between the two), faces roughly towards them, and walks up when the line
 // moves. The head walks to the service pose, is served for a service time and then leaves.
+// A line that feeds several servers (ServiceLine::servers, a bank's queue) has its head wait at
+// the service pose instead, and sends them to whichever server frees first: they leave the line,
+// walk there, are served and leave sideways; the next one moves up to the wait spot.
 // Bystanders stand still and sometimes turn. The robot, when in line, counts as a member: the
 // person behind it keeps their distance from the robot's pose (the same personal space for all,
 // as the paper assumes).
@@ -59,6 +62,12 @@ struct ServiceLine {
   // The side a served person leaves to: +1 = counter-clockwise of `direction` (to the left when
   // looking down the line from the counter), -1 = clockwise.
   int leave_side = 1;
+  // The servers this line feeds, where the served customer stands facing the counter. Empty: the
+  // head is served at `service`. Else `service` is where the head waits (nobody is served
+  // there), and a person served at a server leaves sideways (across `direction`) away from the
+  // line's axis, so as not to cross the other servers and the wait spot (on the axis: to
+  // `leave_side`).
+  std::vector<social::Pose2> servers;
 };
 
 class Crowd {
@@ -81,6 +90,17 @@ class Crowd {
   // `robot_radius` [m] is the base's radius walkers keep clear of (0 = they ignore the robot).
   void SetRobot(std::optional<social::Pose2> robot_pose, bool robot_in_line, int robot_place,
                 double robot_radius = 0.0);
+
+  // The robot walks to / is served at server `server` of the line (nullopt: at none). It is then
+  // not in line (SetRobot's robot_in_line is ignored until this is reset): the people move up to
+  // the wait spot, and nobody walks to that server. Throws std::out_of_range for no such server.
+  void SetRobotAtServer(std::optional<int> server);
+  int NumServers() const { return static_cast<int>(line_geometry_.servers.size()); }
+  // Server `server` is free: nobody walks to or is served at it, and the robot is not at it.
+  // Throws std::out_of_range for no such server.
+  bool ServerFree(int server) const;
+  // The server person `index` walks to or is served at, -1 if none.
+  int ServerOf(int index) const;
 
   // The attendant: with serving off (a warm-up before the scene starts) nobody is served and
   // nobody leaves. Turning it on at time t serves a head already at the service pose from t.
@@ -108,8 +128,9 @@ class Crowd {
   PersonSpec Spec(int index) const;  // current pose included
   social::Pose2 Pose(int index) const;
   bool IsBystander(int index) const;
-  bool IsBeingServed(int index) const;  // the head, at the service pose, service running
-  bool IsGone(int index) const;         // served, walked away and moved out of the scene
+  // The head at the service pose (or a person at their server), service running.
+  bool IsBeingServed(int index) const;
+  bool IsGone(int index) const;  // served, walked away and moved out of the scene
   double SpacingFraction(int index) const;
   double FacingJitter(int index) const;  // [rad] offset of the facing from the one ahead
 
@@ -117,7 +138,8 @@ class Crowd {
   static constexpr double kGoneDistance = 1000.0;  // [m]
 
  private:
-  enum class Role { kLine, kBystander, kLeaving, kGone };
+  // kAtServer: left the line for a server (ServiceLine::servers): walking there or being served.
+  enum class Role { kLine, kBystander, kAtServer, kLeaving, kGone };
   struct Member {
     PersonSpec spec;
     Role role = Role::kLine;
@@ -125,6 +147,7 @@ class Crowd {
     double jitter = 0;
     bool serving = false;
     double service_end = 0;
+    int server = -1;  // kAtServer: index into ServiceLine::servers
     Eigen::Vector2d exit = Eigen::Vector2d::Zero();
   };
 
@@ -138,6 +161,15 @@ class Crowd {
   // The standing pose of `m` behind `ahead`.
   social::Pose2 StandBehind(const Member& m, const social::Pose2& ahead) const;
   void WalkTowards(Member* m, const Eigen::Vector2d& target, double stand_yaw, double dt) const;
+  // Where a person served at `at` walks to when leaving: leave_distance_m across the line's
+  // direction, to `side` (+1 = counter-clockwise of it).
+  Eigen::Vector2d ExitFrom(const Eigen::Vector2d& at, int side) const;
+  // The side a person served at `server` leaves to: away from the line's axis.
+  int ServerLeaveSide(int server) const;
+  // A line with servers: the head waiting at the wait spot goes to the first free server.
+  void Dispatch(const std::vector<int>& order);
+  // A person at a server: walks there, is served, then leaves.
+  void StepAtServer(Member* m, double t_end, double dt);
   // The step [m] a walker at `p` takes instead of `step` so as not to come closer than the
   // margin to the robot: unchanged when clear, else sideways around it, else none.
   Eigen::Vector2d AvoidRobot(const Eigen::Vector2d& p, const Eigen::Vector2d& step) const;
@@ -154,6 +186,7 @@ class Crowd {
   int robot_place_ = 0;
   double robot_radius_ = 0.0;
   bool serving_on_ = true;
+  std::optional<int> robot_server_;
 };
 
 }  // namespace stand_in_line::sim
