@@ -397,13 +397,19 @@ void StandInLine::InLine(const StandInLineInput& in, StandInLineOutput* out) {
   }
   UpdateFront(in);
   const FrontObservation front = ObserveFront(in.ranges, options_.front);
-  if (front.kind == FrontKind::kCounter && front.range <= options_.counter_stop_distance_m) {
+  // A line feeding several servers has no counter at its head (a "wait here" spot): a counter
+  // seen ahead is the servers' one beyond it, and the head is the point of service itself.
+  const bool counter_at_head = service().servers.empty();
+  if (counter_at_head && front.kind == FrontKind::kCounter &&
+      front.range <= options_.counter_stop_distance_m) {
     Stop(out);
     AtHead(in.time, "at the head: the laser sees a smooth surface (counter) " + Fmt(front.range) +
                         " m ahead, residual " + Fmt(front.residual, 4) + " m");
     return;
   }
-  if (front.kind == FrontKind::kNothing && route_.size() == 1 &&
+  const bool nobody_in_front =
+      front.kind == FrontKind::kNothing || (!counter_at_head && front.kind == FrontKind::kCounter);
+  if (nobody_in_front && route_.size() == 1 &&
       (service().point - Xy(in.robot)).norm() <= options_.head_reached_m) {
     Stop(out);
     AtHead(in.time, "at the head: nobody in front at the point of service");
