@@ -26,6 +26,9 @@ ServiceLine LineOf(const Scenario& scenario, int index) {
   line.direction = sp.line_direction;
   line.path = sp.line_path;
   line.leave_side = -ApproachSide(scenario, index);
+  for (int server : scenario.Servers(index)) {
+    line.servers.push_back(scenario.service_points[server].pose);
+  }
   return line;
 }
 
@@ -127,13 +130,6 @@ Simulation::Simulation(const Scenario& scenario, const RobotModel& robot, Simula
           RobotPose{scenario.robot_start.x, scenario.robot_start.y, scenario.robot_start.yaw}),
       sensors_(robot, static_cast<std::uint32_t>(seed * 104729 + 5)) {
   options_.Validate();
-  for (const ServicePointSpec& sp : scenario_.service_points) {
-    if (!sp.feeds.empty()) {
-      throw std::invalid_argument("service point '" + sp.name +
-                                  "': lines that feed several servers (feeds) are not simulated "
-                                  "yet; the crowd serves each line at its own service point");
-    }
-  }
   // The scenario's people settings override the crowd options they share.
   crowd.facing_jitter_deg = scenario_.people.facing_jitter_deg;
   AddMapBoxes(scenario_.map, &world_);
@@ -152,6 +148,10 @@ Simulation::Simulation(const Scenario& scenario, const RobotModel& robot, Simula
 
   for (int c = 0; c < static_cast<int>(scenario_.service_points.size()); ++c) {
     const ServicePointSpec& sp = scenario_.service_points[c];
+    if (!IsLine(c) && sp.people_in_line > 0) {  // (Scenario::Load rejects it; a built one may not)
+      throw std::invalid_argument("service point '" + sp.name +
+                                  "' is fed by another line and cannot have people in line");
+    }
     CrowdOptions o = crowd;
     o.service_time_min_s = sp.service_time_min_s;
     o.service_time_max_s = sp.service_time_max_s;
@@ -233,6 +233,7 @@ int Simulation::ShortestLine() const {
   int best = 0;
   size_t best_n = std::numeric_limits<size_t>::max();
   for (int c = 0; c < NumLines(); ++c) {
+    if (!IsLine(c)) continue;  // a fed server: people queue in the line that feeds it
     const size_t n = crowds_[c]->LineOrder().size() + (robot_line_ == c ? 1 : 0);
     if (n < best_n) {
       best_n = n;
@@ -280,8 +281,7 @@ void Simulation::Say(const std::string& text) {
   speech_end_ = time_ + Words(text) / options_.speech_words_per_s;
   const RobotPose pose = base_.TruePose();
   if (Contains(text, "coffee") && !order_taken_ && robot_line_ && RobotPlace() == 0) {
-    const ServicePointSpec& sp = scenario_.service_points[*robot_line_];
-    if (std::hypot(pose.x - sp.pose.x, pose.y - sp.pose.y) <= options_.serve_distance_m) {
+    if (DistanceToService(*robot_line_) <= options_.serve_distance_m) {
       order_taken_ = true;
       const double lo = options_.cup_delay_min_s, hi = options_.cup_delay_max_s;
       cup_time_ =
@@ -327,14 +327,46 @@ void Simulation::SetRobotInLine(std::optional<int> line, int place) {
   }
   robot_line_ = line;
   robot_place_ = std::max(0, place);
+  robot_server_.reset();
   const RobotPose p = base_.TruePose();
   for (int c = 0; c < NumLines(); ++c) {
+    crowds_[c]->SetRobotAtServer(std::nullopt);
     crowds_[c]->SetRobot(social::Pose2{p.x, p.y, p.yaw}, robot_line_ == c, robot_place_,
                          robot_->BaseRadius());
   }
 }
 
 int Simulation::RobotPlace() const { return robot_line_ ? crowds_[*robot_line_]->RobotPlace() : 0; }
+
+void Simulation::SetRobotAtServer(std::optional<int> server) {
+  if (server && (!robot_line_ || *server < 0 || *server >= crowds_[*robot_line_]->NumServers())) {
+    throw std::out_of_range("Simulation::SetRobotAtServer: the robot's line has no server " +
+                            std::to_string(*server));
+  }
+  robot_server_ = server;
+  if (robot_line_) crowds_[*robot_line_]->SetRobotAtServer(server);
+}
+
+std::vector<bool> Simulation::ServersFree(int line) const {
+  const Crowd& c = *crowds_.at(line);
+  std::vector<bool> free(c.NumServers());
+  for (int s = 0; s < c.NumServers(); ++s) free[s] = c.ServerFree(s);
+  return free;
+}
+
+bool Simulation::IsLine(int line) const { return !scenario_.IsFed(line); }
+
+double Simulation::DistanceToService(int line) const {
+  const RobotPose p = base_.TruePose();
+  const ServicePointSpec& sp = scenario_.service_points.at(line);
+  if (sp.feeds.empty()) return std::hypot(p.x - sp.pose.x, p.y - sp.pose.y);
+  double best = std::numeric_limits<double>::infinity();
+  for (int server : scenario_.Servers(line)) {
+    const social::Pose2& s = scenario_.service_points[server].pose;
+    best = std::min(best, std::hypot(p.x - s.x, p.y - s.y));
+  }
+  return best;
+}
 
 void Simulation::Step() {
   const double dt = options_.control_period_s;

@@ -302,6 +302,78 @@ TEST(Simulation, AttendantPutsTheOrderedCoffeeInTheHolder) {
   EXPECT_TRUE(seen);
 }
 
+// One line of `people` that waits at a post at (33.4, 3.5) and feeds the kiosk's two tills
+// (data/scenarios/feeds.yaml).
+Scenario FedLine(int people, const std::string& robot_start, const std::string& extra = "") {
+  std::ostringstream y;
+  y << "map: data/maps/foyer.yaml\n"
+    << "service_points:\n"
+    << "  - {name: queue, pose: [33.4, 3.5, 0.0], line_direction: 3.14159265,\n"
+    << "     people_in_line: " << people << ", service_time_s: [1000, 1000],\n"
+    << "     feeds: [kiosk, kiosk2]}\n"
+    << "  - {name: kiosk, pose: [34.9, 4.5, 0.0]}\n"
+    << "  - {name: kiosk2, pose: [34.9, 2.5, 0.0]}\n"
+    << "robot: {start: " << robot_start << "}\n"
+    << extra << "time_limit_s: 300\n";
+  return Scenario::FromString(y.str(), "test.yaml", kSource);
+}
+
+TEST(Simulation, ALineFeedsItsServersWhichGetNoPeopleOfTheirOwn) {
+  const auto sim = Make(FedLine(3, "[30.0, 5.6, 0.0]", "arrivals: {times_s: [1.0, 2.0]}\n"));
+  EXPECT_TRUE(sim->IsLine(0));
+  EXPECT_FALSE(sim->IsLine(1));
+  EXPECT_FALSE(sim->IsLine(2));
+  // After the warm-up the line of three waits at the post: nobody went to a till yet.
+  EXPECT_EQ(sim->crowd(0).LineOrder().size(), 3u);
+  EXPECT_EQ(sim->ServersFree(0), (std::vector<bool>{true, true}));
+  EXPECT_TRUE(sim->ServersFree(1).empty());
+  Advance(sim.get(), 10.0);
+  // The first two are served at the two tills, the third waits at the post, and the arrivals
+  // joined this line, not the tills.
+  EXPECT_EQ(sim->Arrivals(), 2);
+  EXPECT_EQ(sim->crowd(1).NumPeople(), 0);
+  EXPECT_EQ(sim->crowd(2).NumPeople(), 0);
+  const Crowd& crowd = sim->crowd(0);
+  EXPECT_EQ(crowd.LineOrder().size(), 3u);
+  EXPECT_EQ(sim->ServersFree(0), (std::vector<bool>{false, false}));
+  const int head = crowd.LineOrder().front();
+  EXPECT_LT(Dist(crowd.Pose(head), sim->scenario().service_points[0].pose), 0.05);
+  for (int server = 0; server < 2; ++server) {
+    const social::Pose2 till = sim->scenario().service_points[1 + server].pose;
+    bool served = false;
+    for (int m = 0; m < crowd.NumPeople(); ++m) {
+      served = served || (crowd.ServerOf(m) == server && crowd.IsBeingServed(m) &&
+                          Dist(crowd.Pose(m), till) < 0.05);
+    }
+    EXPECT_TRUE(served) << "server " << server;
+  }
+}
+
+TEST(Simulation, TheAttendantTakesTheOrderAtAServerNotAtTheWaitSpot) {
+  {
+    const auto sim = Make(FedLine(0, "[33.4, 3.5, 0.0]"));  // the robot at the post, the head
+    sim->SetRobotInLine(0, 0);
+    EXPECT_GT(sim->DistanceToService(0), 1.7);
+    sim->Say("Could I have a coffee please?");
+    EXPECT_FALSE(sim->OrderTaken());
+  }
+  const auto sim = Make(FedLine(2, "[34.9, 2.5, 0.0]"));      // the robot at the second till
+  EXPECT_THROW(sim->SetRobotAtServer(1), std::out_of_range);  // not in the line
+  sim->SetRobotInLine(0, 0);
+  sim->SetRobotAtServer(1);
+  EXPECT_LT(sim->DistanceToService(0), 0.01);
+  // The two in line move up; only the first till is free for them.
+  Advance(sim.get(), 10.0);
+  EXPECT_EQ(sim->ServersFree(0), (std::vector<bool>{false, false}));
+  const Crowd& crowd = sim->crowd(0);
+  ASSERT_EQ(crowd.LineOrder().size(), 1u);
+  EXPECT_EQ(crowd.ServerOf(crowd.LineOrder().front()), -1);
+  EXPECT_GT(sim->PersonClearance(), 0.3);  // nobody came to the robot's till
+  sim->Say("Could I have a coffee please?");
+  EXPECT_TRUE(sim->OrderTaken());
+  EXPECT_THROW(sim->SetRobotAtServer(2), std::out_of_range);
+}
+
 TEST(Simulation, TheCupStandsOutInTheHolderViewWhateverTheSeed) {
   // The render seed sets the holder's texture; the cup must change the view well past the
   // detector's threshold for every seed (with the holder's own material for the cup, seed 12

@@ -1,11 +1,12 @@
 #pragma once
 
 // The simulated world of a scenario (issue 4 §2): the map's walls as Bullet boxes, one queueing
-// crowd per service point, arrivals, bystanders, the attendant, and Xavier (the URDF's base,
-// sonar ring, laser strip, pan-tilt stereo head and cup holder). It knows nothing of the robot's
-// software: the caller (a headless trial, or the ROS `sim` node) reads the sensors, commands
-// velocities, pan/tilt and speech, and tells it when the robot stands in line. Everything the
-// judge of a trial needs is here as ground truth.
+// crowd per service point (a point another line feeds has an empty one: nobody queues there, the
+// feeding line's crowd serves its customers there), arrivals, bystanders, the attendant, and Xavier
+// (the URDF's base, sonar ring, laser strip, pan-tilt stereo head and cup holder). It knows nothing
+// of the robot's software: the caller (a headless trial, or the ROS `sim` node) reads the sensors,
+// commands velocities, pan/tilt and speech, and tells it when the robot stands in line. Everything
+// the judge of a trial needs is here as ground truth.
 //
 // Frames: the world frame is the map frame of the scenario (REP-105 `map`); robot poses are
 // base_link in it. Time starts at 0 after a warm-up in which the initial line settles.
@@ -85,8 +86,8 @@ struct SimPerson {
 
 class Simulation {
  public:
-  // Throws OptionError for bad options, std::invalid_argument for what the simulator cannot do
-  // with the scenario (a line that `feeds` several servers).
+  // Throws OptionError for bad options, std::invalid_argument for a scenario Scenario::Load
+  // would reject (people in line at a fed server).
   Simulation(const Scenario& scenario, const RobotModel& robot, SimulationOptions options,
              CrowdOptions crowd, BaseMotionOptions base, social::PersonalSpace space,
              std::uint64_t seed);
@@ -100,11 +101,18 @@ class Simulation {
   // joint limits and reached at the slew rate.
   void CommandPanTilt(double pan, double tilt);
   // The robot says `text`: the attendant takes an order for coffee when the robot is served at
-  // the head of a line, and the person asked "... in line?" answers.
+  // the head of a line (within serve_distance_m of its service pose, or of one of its servers
+  // for a line that feeds several), and the person asked "... in line?" answers.
   void Say(const std::string& text);
   // The robot stands in line `line` with `place` people ahead (the people behind then keep
   // their distance from it), or not (nullopt).
+  // SetRobotInLine resets SetRobotAtServer.
   void SetRobotInLine(std::optional<int> line, int place);
+  // The robot, at the head of its line (SetRobotInLine) that feeds several servers, goes to /
+  // is served at server `server` (an index into the line's `feeds`), or at none (nullopt): it
+  // then leaves the line (the next person moves up to the wait spot), that server is busy and
+  // nobody walks to it. Throws std::out_of_range when the robot's line has no such server.
+  void SetRobotAtServer(std::optional<int> server);
 
   // Advances one control period.
   void Step();
@@ -156,6 +164,15 @@ class Simulation {
   bool CupInHolder() const { return cup_placed_; }
   std::optional<int> RobotLine() const { return robot_line_; }
   int RobotPlace() const;  // people ahead of the robot in its line (crowd's count), 0 if none
+  std::optional<int> RobotServer() const { return robot_server_; }
+  // Whether service point `line` is a line people queue in (not a server another line feeds).
+  bool IsLine(int line) const;
+  // Per server of line `line` (its `feeds` order; empty without): nobody walks to or is served
+  // at it, and the robot is not at it (SetRobotAtServer).
+  std::vector<bool> ServersFree(int line) const;
+  // [m] from the robot (true pose) to where line `line` serves: its service pose, or the nearest
+  // of the servers it feeds.
+  double DistanceToService(int line) const;
   // [m] the smallest gap between the base's cylinder and any person (horizontal rays at leg
   // and torso height), capped at 1 m; <= 0 is contact.
   double PersonClearance() const;
@@ -193,6 +210,7 @@ class Simulation {
   double pan_ = 0, tilt_ = 0, pan_target_ = 0, tilt_target_ = 0;
   std::optional<int> robot_line_;
   int robot_place_ = 0;
+  std::optional<int> robot_server_;
 
   double speech_end_ = 0;
   behavior::Answer pending_answer_ = behavior::Answer::kNone;
