@@ -78,13 +78,18 @@ navigation::GoToGoalOptions GoToGoalOptionsOf(const RobotLoopOptions& loop) {
 
 behavior::StandInLineTask TaskOf(const Scenario& scenario) {
   behavior::StandInLineTask task;
-  for (int i = 0; i < static_cast<int>(scenario.service_points.size()); ++i) {
+  for (int i : scenario.Lines()) {
     const ServicePointSpec& sp = scenario.service_points[i];
     behavior::ServicePoint p;
     p.point = Eigen::Vector2d(sp.pose.x, sp.pose.y);
     p.direction = sp.line_direction;
     p.side = ApproachSide(scenario, i);
-    p.mean_service_s = 0.5 * (sp.service_time_min_s + sp.service_time_max_s);
+    const std::vector<int> servers = scenario.Servers(i);
+    for (int server : servers) p.servers.push_back(scenario.service_points[server].pose);
+    // The expected wait is the people in line times this: with several servers the line moves
+    // up that many times as often.
+    p.mean_service_s = 0.5 * (sp.service_time_min_s + sp.service_time_max_s) /
+                       static_cast<double>(std::max<size_t>(1, servers.size()));
     task.services.push_back(p);
   }
   return task;
@@ -169,6 +174,9 @@ Trial::Trial(const Scenario& scenario, const TrialConfig& config, std::uint64_t 
   if (!config.robot) throw std::invalid_argument("Trial: the config has no robot model");
   sim_ = std::make_unique<Simulation>(scenario_, *config.robot, config.simulation, config.crowd,
                                       config.base, config.space, seed);
+  lines_ = scenario_.Lines();
+  if (lines_.empty()) throw std::invalid_argument("Trial: the scenario has no line to stand in");
+  service_ = lines_.front();
   const behavior::StandInLineTask task = TaskOf(scenario_);
   behavior::StandInLine line(config.line, social::LineModel(config.space, config.line_model), task);
   if (scenario_.task == Task::kCoffee) {
@@ -277,6 +285,7 @@ behavior::StandInLineInput Trial::Sense() {
   in.robot = Estimate();
   in.ranges = sim_->Ranges();
   in.answer = sim_->TakeAnswer();
+  in.servers_free = sim_->ServersFree(service_);
   // The camera runs at the perception period while the robot is at the line, not during the
   // errand's navigation legs. Its frames are the stereo module's while the stand-in-line
   // behaviour runs (paper Figure 12), the cup holder's while the errand waits for the cup; while
@@ -416,7 +425,7 @@ void Trial::Judge(bool in_line_state) {
 
   if (in_line_state && !entered_) {
     entered_ = true;
-    const int c = std::clamp(service_, 0, s.NumLines() - 1);  // the line the behaviour chose
+    const int c = service_;  // the line the behaviour chose
     const Crowd& crowd = s.crowd(c);
     const double robot_s = crowd.ArcLength({pose.x, pose.y});
     int place = 0, cuts = 0;
@@ -444,9 +453,7 @@ void Trial::Judge(bool in_line_state) {
   }
   if (entered_ && s.RobotLine() && s.RobotPlace() == 0 &&
       result_.localization_error_at_counter_m < 0) {
-    const ServicePointSpec& sp = scenario_.service_points[*s.RobotLine()];
-    if (std::hypot(pose.x - sp.pose.x, pose.y - sp.pose.y) <=
-        config_->simulation.serve_distance_m) {
+    if (s.DistanceToService(*s.RobotLine()) <= config_->simulation.serve_distance_m) {
       const social::Pose2 e = Estimate();
       result_.localization_error_at_counter_m = std::hypot(e.x - pose.x, e.y - pose.y);
     }
@@ -506,19 +513,22 @@ bool Trial::Step() {
   const behavior::StandInLineInput in = Sense();
   std::string state;
   bool in_line = false, done = false, failed = false;
-  std::string reason, why;  // the outcome's reason; what the log says of a new state
+  std::string reason, why;    // the outcome's reason; what the log says of a new state
+  std::optional<int> server;  // the server of a line feeding several the robot goes to
   if (script) {
     const ScriptCommand c = script(*this);
     Act(c.goal, c.velocity, std::nullopt, std::nullopt);
     state = c.state;
-    service_ = c.service;
+    service_ = std::clamp(c.service, 0, sim_->NumLines() - 1);
     in_line = c.in_line;
     done = c.done;
+    server = c.server;
   } else if (line_) {
     const behavior::StandInLineOutput out = line_->Step(in);
     Act(out.goal, out.velocity, out.pan_tilt, out.speech);
     state = out.state_name;
-    service_ = out.service;
+    service_ = LineIndex(out.service);
+    server = out.server;
     in_line = InLineState(out.state);
     done = out.done;
     failed = out.failed;
@@ -547,7 +557,8 @@ bool Trial::Step() {
         cs == behavior::CoffeeState::kThank;
     if (out.line) {
       state += "/" + out.line->state_name;
-      service_ = out.line->service;
+      service_ = LineIndex(out.line->service);
+      if (cs == behavior::CoffeeState::kStandInLine) server = out.line->server;
     }
     done = out.done;
     failed = out.failed;
@@ -564,6 +575,10 @@ bool Trial::Step() {
     Log(state + ": " + why);
   }
 
+  if (server && entered_ && sim_->RobotLine() && !sim_->RobotServer()) {
+    GoToServer(*server);
+    if (ended_) return false;
+  }
   sim_->Step();
   Judge(in_line);
   if (ended_) return false;
@@ -577,15 +592,14 @@ bool Trial::Step() {
   if (done) {
     const RobotPose p = sim_->TruePose();
     if (line_) {
-      const ServicePointSpec& sp = scenario_.service_points[std::clamp(
-          service_, 0, static_cast<int>(scenario_.service_points.size()) - 1)];
-      const double d = std::hypot(p.x - sp.pose.x, p.y - sp.pose.y);
+      const double d = sim_->DistanceToService(service_);
       if (!entered_) {
         End(false, "done without ever standing in line");
       } else if (sim_->RobotPlace() > 0) {
         End(false, "done with " + std::to_string(sim_->RobotPlace()) + " people still ahead");
       } else if (d > config_->simulation.serve_distance_m) {
-        End(false, "stopped " + Fixed(d, 2) + " m from the point of service");
+        End(false, "stopped " + Fixed(d, 2) + " m from the point of service" +
+                       (sim_->crowd(service_).NumServers() > 0 ? " (the nearest server)" : ""));
       } else {
         End(true, "served after " + std::to_string(result_.served_before) + " people");
       }
@@ -601,6 +615,27 @@ bool Trial::Step() {
     return false;
   }
   return true;
+}
+
+int Trial::LineIndex(int service) const {
+  return lines_.at(std::clamp(service, 0, static_cast<int>(lines_.size()) - 1));
+}
+
+void Trial::GoToServer(int server) {
+  const Simulation& s = *sim_;
+  const ServicePointSpec& line = scenario_.service_points[*s.RobotLine()];
+  if (server < 0 || server >= static_cast<int>(line.feeds.size())) {
+    End(false, "went to server " + std::to_string(server) + ", which line " + line.name +
+                   " does not have");
+  } else if (s.RobotPlace() > 0) {
+    End(false, "went to server " + line.feeds[server] + " with " + std::to_string(s.RobotPlace()) +
+                   " people still ahead");
+  } else if (!s.ServersFree(*s.RobotLine())[server]) {
+    End(false, "went to server " + line.feeds[server] + " while someone else was there");
+  } else {
+    Log("leaves the head of line " + line.name + " for server " + line.feeds[server]);
+    sim_->SetRobotAtServer(server);
+  }
 }
 
 TrialResult Trial::Run() {

@@ -182,6 +182,109 @@ TEST(Trial, ScriptedRobotDoneAwayFromTheCounterFails) {
   EXPECT_NE(r.reason.find("people still ahead"), std::string::npos) << r.reason;
 }
 
+// One line waiting at a post at (33.4, 3.5) that feeds the kiosk's two tills (feeds.yaml).
+constexpr double kPostX = 33.4, kPostY = 3.5;
+const double kTillX = 34.9, kTillY[2] = {4.5, 2.5};
+
+Scenario FedLine(int people, const std::string& service_time) {
+  std::ostringstream y;
+  y << "map: data/maps/foyer.yaml\n"
+    << "service_points:\n"
+    << "  - {name: queue, pose: [" << kPostX << ", " << kPostY << ", 0.0],\n"
+    << "     line_direction: 3.14159265, people_in_line: " << people
+    << ", service_time_s: " << service_time << ", feeds: [kiosk, kiosk2]}\n"
+    << "  - {name: kiosk, pose: [" << kTillX << ", " << kTillY[0] << ", 0.0]}\n"
+    << "  - {name: kiosk2, pose: [" << kTillX << ", " << kTillY[1] << ", 0.0]}\n"
+    << "robot: {start: [31.0, 5.6, 0.0]}\ntask: line\ntime_limit_s: 120\nseed: 1\n";
+  return Parse(y.str());
+}
+
+TEST(Trial, TaskOfAFedLineListsOnlyTheLineWithItsServers) {
+  const behavior::StandInLineTask task = TaskOf(FedLine(0, "[20, 40]"));
+  ASSERT_EQ(task.services.size(), 1u);  // the tills are no lines of their own
+  const behavior::ServicePoint& p = task.services[0];
+  EXPECT_TRUE(p.point.isApprox(Eigen::Vector2d(kPostX, kPostY)));
+  ASSERT_EQ(p.servers.size(), 2u);
+  EXPECT_DOUBLE_EQ(p.servers[1].y, kTillY[1]);
+  EXPECT_DOUBLE_EQ(p.mean_service_s, 15.0);  // 30 s each, two at a time
+}
+
+// A scripted robot at a fed line: to the post, then (with `server`) to that till.
+Trial::ScriptCommand ToPostThenTill(const Trial& t, std::optional<int> server, bool done_at_post) {
+  if (!server || done_at_post) {
+    Trial::ScriptCommand c = DriveTowards(t, kPostX, kPostY);
+    c.in_line = DistanceTo(t, kPostX, kPostY) < 0.05;
+    c.done = c.in_line && done_at_post;
+    c.state = c.in_line ? "AtPost" : "ToPost";
+    return c;
+  }
+  Trial::ScriptCommand c = DriveTowards(t, kTillX, kTillY[*server]);
+  c.in_line = true;
+  c.server = server;
+  c.done = DistanceTo(t, kTillX, kTillY[*server]) < 0.05;
+  c.state = c.done ? "Done" : "ToTill";
+  return c;
+}
+
+TEST(Trial, ScriptedRobotServedAtAFreeTillSucceedsAndDoneAtThePostFails) {
+  {
+    Trial trial(FedLine(0, "[20, 20]"), Config(), 1);
+    trial.script = [](const Trial& t) {
+      return ToPostThenTill(t, t.Entered() ? std::optional<int>(1) : std::nullopt, false);
+    };
+    const TrialResult r = trial.Run();
+    EXPECT_TRUE(r.success) << r.reason << "\n" << LogOf(r);
+    EXPECT_EQ(r.place_at_entry, 0);
+    EXPECT_LT(DistanceTo(trial, kTillX, kTillY[1]), 0.1);
+  }
+  Trial trial(FedLine(0, "[20, 20]"), Config(), 1);
+  trial.script = [](const Trial& t) { return ToPostThenTill(t, std::nullopt, true); };
+  const TrialResult r = trial.Run();
+  EXPECT_FALSE(r.success);
+  EXPECT_TRUE(trial.Entered());
+  EXPECT_NE(r.reason.find("from the point of service (the nearest server)"), std::string::npos)
+      << r.reason;
+}
+
+TEST(Trial, ScriptedRobotGoingToATillWithPeopleAheadFails) {
+  // Three in line, two of them soon at the tills for 1000 s, the third waits at the post: the
+  // robot joins behind the third and makes for a till.
+  Trial trial(FedLine(3, "[1000, 1000]"), Config(), 1);
+  trial.script = [](const Trial& t) {
+    const double x = kPostX - 1.1;
+    if (!t.Entered()) {
+      Trial::ScriptCommand c = DriveTowards(t, x, kPostY);
+      c.in_line = DistanceTo(t, x, kPostY) < 0.05;
+      return c;
+    }
+    Trial::ScriptCommand c = DriveTowards(t, x, kPostY);
+    c.in_line = true;
+    c.server = 0;
+    return c;
+  };
+  const TrialResult r = trial.Run();
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.place_at_entry, 1) << LogOf(r);
+  EXPECT_NE(r.reason.find("with 1 people still ahead"), std::string::npos) << r.reason;
+}
+
+// The real loop at data/scenarios/feeds.yaml (seed 1): the robot joins the line that feeds two
+// tills, waits at the post as its head and is served at a till that is free. ~50 s simulated,
+// ~10 s of CPU.
+TEST(Trial, ShortFullTrialAtALineFeedingTwoTillsPasses) {
+  const Scenario scenario = Scenario::Load(kSource + "/data/scenarios/feeds.yaml");
+  Trial trial(scenario, Config(), 1);
+  const TrialResult r = trial.Run();
+  EXPECT_TRUE(r.success) << r.reason << "\n" << LogOf(r);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.line_cuts, 0);
+  EXPECT_EQ(r.served_before, r.place_at_entry);
+  EXPECT_EQ(r.final_state, "done");
+  ASSERT_TRUE(trial.simulation().RobotServer()) << LogOf(r);
+  const int till = *trial.simulation().RobotServer();
+  EXPECT_LT(DistanceTo(trial, kTillX, kTillY[till]), Config().simulation.serve_distance_m);
+}
+
 // The real loop: one person in line, served for 60 s; the robot starts ~3 m from the line on its
 // north side, views it from beside the point of service, moves down to view the end, joins
 // behind the person, waits and takes the head when they leave. ~60 s simulated, ~13 s of CPU.

@@ -6,7 +6,10 @@
 //
 // The judge (success needs all of these):
 //   - the robot is served at the head: it stands at the point of service with nobody ahead when
-//     the behaviour reports done (line task) or the cup is delivered (coffee task);
+//     the behaviour reports done (line task) or the cup is delivered (coffee task). For a line
+//     that feeds several servers (`feeds`) that is within serve_distance_m of one of its servers
+//     (the wait spot is not enough), which it went to from the head of the line while nobody
+//     was walking to or served at it;
 //   - served after exactly the people who were in line before it entered — a person who had
 //     joined (reached their place) and stands behind the robot when it enters is a line cut;
 //   - never touched a person (a contact is a collision);
@@ -91,8 +94,10 @@ bool AtLine(behavior::CoffeeState state);
 // The go-to-goal driving of the robot loop's options (the gains of config/sim.yaml's robot).
 navigation::GoToGoalOptions GoToGoalOptionsOf(const RobotLoopOptions& loop);
 
-// The stand-in-line task of a scenario: one ServicePoint per service point, viewed from the side
-// of its line the robot starts on (ApproachSide), with the mean of its service times.
+// The stand-in-line task of a scenario: one ServicePoint per line (Scenario::Lines(): task service
+// k is scenario service point Lines()[k]; fed servers are no line), viewed from the side of its
+// line the robot starts on (ApproachSide), with the poses of the servers it feeds and the mean
+// of its service times (divided by the number of servers: the line moves up that often).
 behavior::StandInLineTask TaskOf(const Scenario& scenario);
 
 // The package root: the nearest folder at or above `start` holding package.xml (empty if none).
@@ -166,9 +171,10 @@ class Trial {
   struct ScriptCommand {
     std::optional<social::Pose2> goal;           // drive there (map frame)
     std::optional<behavior::Velocity> velocity;  // or this velocity
-    bool in_line = false;  // the robot claims to stand in line (the judge's entry)
-    bool done = false;     // the robot claims to be served (ends the trial)
-    int service = 0;       // the service point (line) it stands in
+    bool in_line = false;       // the robot claims to stand in line (the judge's entry)
+    bool done = false;          // the robot claims to be served (ends the trial)
+    int service = 0;            // the service point (line) it stands in: a scenario index
+    std::optional<int> server;  // it goes to this server of its line (an index into `feeds`)
     std::string state = "Scripted";
   };
   std::function<ScriptCommand(const Trial&)> script;
@@ -193,6 +199,12 @@ class Trial {
   void Localize();
   social::Pose2 Estimate() const;
   void Judge(bool in_line_state);
+  // The scenario index of the behaviour's task service `service`.
+  int LineIndex(int service) const;
+  // The robot leaves the head of its line for server `server` (the behaviour's GoToServer):
+  // ends the trial when people are still ahead of it or the server is taken, else tells the
+  // simulation.
+  void GoToServer(int server);
   void End(bool success, const std::string& reason);
   void Record();
   void Log(const std::string& text);
@@ -224,7 +236,8 @@ class Trial {
   bool holder_frame_ = false;  // this cycle's camera frame is the cup holder's (wait_for_cup)
   bool arrived_ = false;
   bool entered_ = false;
-  int service_ = 0;  // the service point (line) the behaviour chose
+  std::vector<int> lines_;  // Scenario::Lines(): the behaviour's task services
+  int service_ = 0;         // the service point (line) the behaviour chose: a scenario index
   std::string state_;
   double state_since_ = 0;
   double last_spacing_sample_ = 0;  // [s]
