@@ -105,6 +105,15 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   }
   if (config_path.empty()) config_path = (fs::path(root) / "config/sim.yaml").string();
   const stand_in_line::sim::Scenario scenario = stand_in_line::sim::Scenario::Load(scenario_path);
+  for (const auto& sp : scenario.service_points) {
+    // The ROS nodes do not yet carry which servers are free (the behaviour's servers_free) nor
+    // tell the sim that the robot went to one: such a run would wait at the post for ever.
+    if (!sp.feeds.empty()) {
+      throw OptionError(scenario_path + ": service point '" + sp.name +
+                        "' feeds several servers, which only the headless trials (sil trials) "
+                        "simulate so far");
+    }
+  }
   int seed = params.Get<int>("seed", -1);
   if (seed < 0) seed = static_cast<int>(scenario.seed);
   realtime_factor_ = params.Get<double>("realtime_factor", 1.0);
