@@ -313,6 +313,14 @@ void SimNode::PublishStep() {
   odom.pose.pose.position.x = o.x;
   odom.pose.pose.position.y = o.y;
   odom.pose.pose.orientation = Yaw(o.yaw);
+  // Row-major 6x6 over (x, y, z, roll, pitch, yaw): the base's propagated odometry covariance;
+  // z, roll and pitch are known (a base on the floor), a small variance keeps the matrix regular.
+  const Eigen::Matrix3d& p = sim_->OdometryCovariance();
+  constexpr int kIndex[3] = {0, 1, 5};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) odom.pose.covariance[6 * kIndex[i] + kIndex[j]] = p(i, j);
+  }
+  for (const int k : {2, 3, 4}) odom.pose.covariance[6 * k + k] = 1e-9;
   odom.twist.twist.linear.x = v.v;
   odom.twist.twist.angular.z = v.w;
   odom_pub_.publish(odom);

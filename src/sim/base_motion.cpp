@@ -114,6 +114,7 @@ StepResult Base::Step(const World& world, double dt) {
   const double radius = model_->BaseRadius();
   RobotPose pose = pose_;
   RobotPose odometry = odometry_;
+  Eigen::Matrix3d covariance = odometry_covariance_;
   bool touched = false;
   std::normal_distribution<double> normal(0.0, 1.0);
   for (int i = 0; i + 1 < static_cast<int>(times.size()) && !touched; ++i) {
@@ -146,6 +147,19 @@ StepResult Base::Step(const World& world, double dt) {
     if (options_.odom_noise_per_rad > 0.0) {
       a_odo += options_.odom_noise_per_rad * std::sqrt(std::abs(a)) * normal(rng_);
     }
+    // First-order propagation through the arc, at its mid heading: the state's Jacobian F and
+    // the noise's G (distance and angle errors, variances k^2 |d| and k^2 |a|).
+    const double mid = odometry.yaw + 0.5 * a;
+    const double c = std::cos(mid), s = std::sin(mid);
+    Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
+    f(0, 2) = -d * s;
+    f(1, 2) = d * c;
+    Eigen::Matrix<double, 3, 2> g;
+    g << c, -0.5 * d * s, s, 0.5 * d * c, 0.0, 1.0;
+    const Eigen::Vector2d q(
+        options_.odom_noise_per_m * options_.odom_noise_per_m * std::abs(d),
+        options_.odom_noise_per_rad * options_.odom_noise_per_rad * std::abs(a));
+    covariance = f * covariance * f.transpose() + g * q.asDiagonal() * g.transpose();
     odometry = Arc(odometry, d_odo, a_odo);
   }
 
@@ -158,6 +172,7 @@ StepResult Base::Step(const World& world, double dt) {
   } else {
     pose_ = pose;
     odometry_ = odometry;
+    odometry_covariance_ = covariance;
     velocity_.v = Ramp(v0.v, command_.v, options_.max_accel_v, dt);
     velocity_.w = Ramp(v0.w, command_.w, options_.max_accel_w, dt);
   }

@@ -132,10 +132,16 @@ TEST_F(SimTest, PublishesClockAndSensors) {
 TEST_F(SimTest, BaseMovesOnCmdVelAndIgnoresNan) {
   ASSERT_TRUE(SpinUntil([this] { return odom_ && cmd_pub_.getNumSubscribers() > 0; }, 30.0));
   const double x0 = odom_->pose.pose.position.x;
+  const double var0 = odom_->pose.covariance[0];
   Drive(0.15, 0.0, 3.0);
   // ~0.45 m less the acceleration ramp (0.5 m/s^2: 0.02 m) and odometry noise.
   EXPECT_GT(odom_->pose.pose.position.x - x0, 0.3);
   EXPECT_LT(odom_->pose.pose.position.x - x0, 0.55);
+  // The pose covariance grows with the distance (along x here: k^2 * d, k = 2 %/sqrt(m)).
+  const double dvar = odom_->pose.covariance[0] - var0;
+  EXPECT_GT(dvar, 0.5 * 0.02 * 0.02 * 0.3);
+  EXPECT_LT(dvar, 2.0 * 0.02 * 0.02 * 0.55);
+  EXPECT_EQ(odom_->pose.covariance[6 * 2 + 2], 1e-9);
 
   geometry_msgs::Twist bad;
   bad.linear.x = std::numeric_limits<double>::quiet_NaN();

@@ -1,6 +1,7 @@
 #include "stand_in_line/sim/base_motion.h"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <string>
 
@@ -167,6 +168,40 @@ TEST(BaseMotion, OdometryDriftsButRepeatsForASeed) {
   EXPECT_EQ(a.Odometry().y, b.Odometry().y);
   EXPECT_EQ(a.Odometry().yaw, b.Odometry().yaw);
   EXPECT_NE(a.Odometry().x, c.Odometry().x);
+}
+
+TEST(BaseMotion, OdometryCovarianceMatchesTheSpreadOverSeeds) {
+  World world;
+  // Without noise: zero.
+  Base quiet(Model(), Quiet(), RobotPose{});
+  quiet.Command(0.2, 0.15);
+  RunFor(&quiet, world, 2.0);
+  EXPECT_EQ(quiet.OdometryCovariance().norm(), 0.0);
+
+  // An arc of 2 m turning 1.5 rad, driven with 300 seeds: the propagated covariance against the
+  // errors' sample covariance (each variance to within 25 %; the sample's own spread is ~8 %).
+  constexpr int kSeeds = 300;
+  Eigen::Matrix3d sample = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d predicted = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < kSeeds; ++k) {
+    BaseMotionOptions o;  // default noise
+    o.seed = static_cast<std::uint32_t>(100 + k);
+    Base base(Model(), o, RobotPose{});
+    base.Command(0.2, 0.15);
+    RunFor(&base, world, 10.0);
+    const RobotPose t = base.TruePose(), e = base.Odometry();
+    const Eigen::Vector3d err(e.x - t.x, e.y - t.y, std::remainder(e.yaw - t.yaw, 2.0 * M_PI));
+    sample += err * err.transpose() / kSeeds;
+    predicted = base.OdometryCovariance();  // the same for every seed (no random draws)
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(predicted(i, i), 0.0);
+    EXPECT_NEAR(predicted(i, i), sample(i, i), 0.25 * sample(i, i)) << "variance " << i;
+  }
+  // The x-y correlation has the sample's sign and size.
+  const double r_pred = predicted(0, 1) / std::sqrt(predicted(0, 0) * predicted(1, 1));
+  const double r_sample = sample(0, 1) / std::sqrt(sample(0, 0) * sample(1, 1));
+  EXPECT_NEAR(r_pred, r_sample, 0.15);
 }
 
 // The nearest surface around `pose` over heights up the base's body [m] from its centre.

@@ -9,7 +9,9 @@
 // Publishes (every step of ~step_s sim seconds unless said; stamps are sim time):
 //   /clock                    rosgraph_msgs/Clock   the sim time after each step
 //   odom                      nav_msgs/Odometry     the base's noisy wheel odometry, frame odom,
-//                                                   child base_link (twist in base_link)
+//                                                   child base_link (twist in base_link); pose
+//                                                   covariance: the error model's, propagated
+//                                                   (sim::Base::OdometryCovariance)
 //   /tf                       odom -> base_link     the same pose
 //   scan                      sensor_msgs/LaserScan the laser strip, frame: the URDF's laser link;
 //                                                   a beam without a return reads +inf

@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <random>
 
+#include <Eigen/Core>
+
 #include "stand_in_line/common/options.h"
 #include "stand_in_line/sim/range_sensors.h"
 #include "stand_in_line/sim/robot_model.h"
@@ -73,6 +75,10 @@ class Base {
 
   RobotPose TruePose() const { return pose_; }
   RobotPose Odometry() const { return odometry_; }  // starts at the start pose
+  // Covariance of the odometry's error (x [m], y [m], yaw [rad]) from the noise model above,
+  // propagated along the motion: zero at the start, growing with the distance travelled and the
+  // angle turned (the yaw error spreads into x, y). Draws no random numbers.
+  const Eigen::Matrix3d& OdometryCovariance() const { return odometry_covariance_; }
   Velocity Current() const { return velocity_; }
   Velocity Commanded() const { return command_; }
   bool Bumped() const { return bumped_; }
@@ -89,6 +95,7 @@ class Base {
   BaseMotionOptions options_;
   RobotPose pose_;
   RobotPose odometry_;
+  Eigen::Matrix3d odometry_covariance_ = Eigen::Matrix3d::Zero();
   Velocity velocity_;
   Velocity command_;
   bool bumped_ = false;

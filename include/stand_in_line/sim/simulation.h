@@ -121,6 +121,7 @@ class Simulation {
   double Time() const { return time_; }
   double ControlPeriod() const { return options_.control_period_s; }
   RobotPose Odometry() const { return base_.Odometry(); }
+  const Eigen::Matrix3d& OdometryCovariance() const { return base_.OdometryCovariance(); }
   bool Bumped() const { return base_.Bumped(); }
   Velocity BaseVelocity() const { return base_.Current(); }
   // Sonar and laser of the last Step, in base_link (sonar ranges from the base_link origin).
