@@ -40,25 +40,46 @@ setsid roslaunch --screen stand_in_line coffee_run.launch "$@" > >(tee -a "${log
 launch=$!
 # Its own session does not get the terminal's Ctrl-C: pass it on.
 trap 'kill -INT -- "-${launch}" 2>/dev/null || true' INT TERM
+# roslaunch's children (the master it started, the nodes) run in sessions of their own; they are
+# noted while it runs, so that none outlives it.
+children=""
+note_children() {
+  local c
+  for c in $(pgrep -P "${launch}" || true); do
+    [[ " ${children} " == *" ${c} "* ]] || children+=" ${c}"
+  done
+}
 while kill -0 "${launch}" 2>/dev/null; do
+  note_children
   if grep -q "after process monitor has been shut down" "${log}"; then
     echo "coffee_run.sh: roslaunch failed while starting the nodes; stopping it" >&2
-    # Its children run in sessions of their own (the master it started, too): end them as well.
-    children="$(pgrep -P "${launch}" || true)"
     kill -INT -- "-${launch}" 2>/dev/null || true
     for _ in 1 2 3 4 5 6 7 8 9 10; do
       kill -0 "${launch}" 2>/dev/null || break
       sleep 1
     done
     kill -KILL -- "-${launch}" 2>/dev/null || true
-    for child in ${children}; do
-      kill -TERM "${child}" 2>/dev/null || true
-    done
     break
   fi
   sleep 1
 done
 wait "${launch}" 2>/dev/null || true
+# Whatever roslaunch left behind (after a hang, its master) is ended, and waited for.
+alive() {
+  local c
+  for c in ${children}; do
+    if kill -0 "${c}" 2>/dev/null; then return 0; fi
+  done
+  return 1
+}
+if alive; then
+  for c in ${children}; do kill -TERM "${c}" 2>/dev/null || true; done
+  for _ in 1 2 3 4 5 6 7 8 9 10; do
+    alive || break
+    sleep 1
+  done
+  for c in ${children}; do kill -KILL "${c}" 2>/dev/null || true; done
+fi
 echo "coffee_run.sh: $(($(date +%s) - start)) s wall time"
 if grep -Eq '^order_coffee: result: delivered' "${log}"; then
   echo "coffee_run.sh: delivered"

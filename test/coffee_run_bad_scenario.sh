@@ -28,8 +28,12 @@ if ! grep -q "FATAL.*/nonexistent/bad.yaml" "${out}"; then
   tail -20 "${out}" >&2
   exit 1
 fi
-# Nothing it started may be left running (roslaunch's master lives in a session of its own).
-sleep 2
+# Nothing it started may be left running (roslaunch's master lives in a session of its own);
+# the wrapper waits for what it ends, so a short grace suffices.
+for _ in 1 2 3 4 5; do
+  pgrep -f "rosmaster --core -p 11391" > /dev/null || break
+  sleep 1
+done
 if pgrep -f "rosmaster --core -p 11391" > /dev/null; then
   echo "FAIL: the master roslaunch started is still running" >&2
   pkill -f "rosmaster --core -p 11391"
