@@ -250,9 +250,7 @@ void StereoRenderer::RenderRows(const World& world, Eye eye, int row_begin, int 
 }
 
 cv::Mat StereoRenderer::RenderEye(const World& world, Eye eye) const {
-  cv::Mat image(calibration_.height, calibration_.width, CV_8UC1);
-  RenderRows(world, eye, 0, calibration_.height, 0, calibration_.width, &image);
-  return image;
+  return RenderEye(world, eye, cv::Rect(0, 0, calibration_.width, calibration_.height));
 }
 
 cv::Mat StereoRenderer::RenderEye(const World& world, Eye eye, const cv::Rect& window) const {
