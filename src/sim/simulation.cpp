@@ -448,9 +448,9 @@ Simulation::StereoFrame Simulation::RenderStereo() const {
   frame.time = time_;
   Eigen::Isometry3d scene = BaseInWorld();
   scene.translate(Eigen::Vector3d(frame.camera_offset.x(), frame.camera_offset.y(), 0.0));
-  StereoRenderer renderer(calibration_, frame.mount, render_options_);
-  renderer.SetPose(scene, frame.mount);
-  frame.images = renderer.Render(world_);
+  if (!stereo_renderer_) stereo_renderer_.emplace(calibration_, frame.mount, render_options_);
+  stereo_renderer_->SetPose(scene, frame.mount);
+  frame.images = stereo_renderer_->Render(world_);
   return frame;
 }
 

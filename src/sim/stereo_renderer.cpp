@@ -22,34 +22,48 @@ uint32_t Hash(uint32_t x) {
   return x;
 }
 
-uint32_t Hash(int64_t ix, int64_t iy, int64_t iz, uint32_t seed) {
-  // One avalanche over the coordinates folded by large odd multipliers (the renderer's hot
-  // loop: eight lattice values per octave per pixel; four chained hashes cost 3x more).
-  return Hash(seed * 0x9e3779b9U ^ static_cast<uint32_t>(ix) * 0x8da6b343U ^
-              static_cast<uint32_t>(iy) * 0xd8163841U ^ static_cast<uint32_t>(iz) * 0xcb1ab31fU);
+// Lattice value in [-1, 1] of the corner whose folded coordinates are hx, hy, hz (see
+// ValueNoise): one avalanche over the coordinates folded by large odd multipliers (the
+// renderer's hot loop: eight lattice values per octave per pixel; four chained hashes cost 3x
+// more).
+double LatticeValue(uint32_t hs, uint32_t hx, uint32_t hy, uint32_t hz) {
+  return Hash(hs ^ hx ^ hy ^ hz) * (2.0 / 4294967295.0) - 1.0;
 }
 
-// Lattice value in [-1, 1].
-double LatticeValue(int64_t ix, int64_t iy, int64_t iz, uint32_t seed) {
-  return Hash(ix, iy, iz, seed) * (2.0 / 4294967295.0) - 1.0;
+// floor(x) as an integer, exactly, without a libm call (this is the texture's inner loop).
+int64_t Floor(double x) {
+  const auto i = static_cast<int64_t>(x);
+  return x < static_cast<double>(i) ? i - 1 : i;
 }
 
 // Smoothly interpolated value noise in [-1, 1] with unit lattice spacing.
 double ValueNoise(const Eigen::Vector3d& p, uint32_t seed) {
-  const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z());
-  const auto ix = static_cast<int64_t>(fx), iy = static_cast<int64_t>(fy),
-             iz = static_cast<int64_t>(fz);
+  const int64_t ix = Floor(p.x()), iy = Floor(p.y()), iz = Floor(p.z());
+  const double fx = static_cast<double>(ix), fy = static_cast<double>(iy),
+               fz = static_cast<double>(iz);
   const auto smooth = [](double t) { return t * t * (3.0 - 2.0 * t); };
   const double tx = smooth(p.x() - fx), ty = smooth(p.y() - fy), tz = smooth(p.z() - fz);
+  // The corners' coordinates folded once (uint32 wrap-around as in the hash's definition).
+  const uint32_t hs = seed * 0x9e3779b9U;
+  const uint32_t hx[2] = {static_cast<uint32_t>(ix) * 0x8da6b343U,
+                          static_cast<uint32_t>(ix + 1) * 0x8da6b343U};
+  const uint32_t hy[2] = {static_cast<uint32_t>(iy) * 0xd8163841U,
+                          static_cast<uint32_t>(iy + 1) * 0xd8163841U};
+  const uint32_t hz[2] = {static_cast<uint32_t>(iz) * 0xcb1ab31fU,
+                          static_cast<uint32_t>(iz + 1) * 0xcb1ab31fU};
+  // A point on a lattice plane z = k (the floor) needs only that plane's four lattice values
+  // (the other four would be weighted by tz = 0): half the texture cost of most pixels.
+  const int layers = tz > 0.0 ? 2 : 1;
   double c[2][2];
-  for (int dz = 0; dz < 2; ++dz) {
+  for (int dz = 0; dz < layers; ++dz) {
     for (int dy = 0; dy < 2; ++dy) {
-      const double a = LatticeValue(ix, iy + dy, iz + dz, seed);
-      const double b = LatticeValue(ix + 1, iy + dy, iz + dz, seed);
+      const double a = LatticeValue(hs, hx[0], hy[dy], hz[dz]);
+      const double b = LatticeValue(hs, hx[1], hy[dy], hz[dz]);
       c[dz][dy] = a + (b - a) * tx;
     }
   }
   const double y0 = c[0][0] + (c[0][1] - c[0][0]) * ty;
+  if (layers == 1) return y0;
   const double y1 = c[1][0] + (c[1][1] - c[1][0]) * ty;
   return y0 + (y1 - y0) * tz;
 }
@@ -115,8 +129,9 @@ double Albedo(const RayHit& hit, uint32_t seed, double texture_scale, double* sp
       *specular = 1.0;
       return 0.50 * (1.0 + 0.9 * texture_scale * Fbm(hit.point, 5.0, 5, seed + 4));
     case Material::kFloor:
+      // local_point: the hit on the plane z = 0 exactly (point's z is a rounding error away).
       *specular = 1.2;
-      return 0.40 * (1.0 + 1.0 * texture_scale * Fbm(hit.point, 3.0, 5, seed + 5));
+      return 0.40 * (1.0 + 1.0 * texture_scale * Fbm(hit.local_point, 3.0, 5, seed + 5));
     case Material::kCup:
       *specular = 0.5;
       return 0.90 * (1.0 + 0.05 * texture_scale * Fbm(hit.point, 40.0, 2, seed + 6));
@@ -208,11 +223,30 @@ double StereoRenderer::Shade(const World& world, const Eigen::Vector3d& origin,
     value += specular * 0.6 * std::pow(std::max(0.0, hit->normal.dot(half)), 40.0);
     if (hit->material == Material::kFloor || hit->material == Material::kBox) {
       // Glare: reflections of the window, saturating whole patches of the surface.
-      const double g = Fbm(hit->point, 0.7, 2, options_.seed + 99);
+      const Eigen::Vector3d& p = hit->material == Material::kFloor ? hit->local_point : hit->point;
+      const double g = Fbm(p, 0.7, 2, options_.seed + 99);
       if (g > 0.15) value += 8.0 * (g - 0.15);
     }
   }
   return value;
+}
+
+const double* StereoRenderer::RowNoise(Eye eye, int v) const {
+  const int e = eye == Eye::kLeft ? 0 : 1;
+  const int width = calibration_.width;
+  if (noise_ready_[e].empty()) {
+    noise_[e].resize(static_cast<size_t>(width) * calibration_.height);
+    noise_ready_[e].assign(calibration_.height, 0);
+  }
+  double* row = &noise_[e][static_cast<size_t>(v) * width];
+  if (!noise_ready_[e][v]) {
+    std::seed_seq seq{options_.seed, static_cast<uint32_t>(eye), static_cast<uint32_t>(v)};
+    std::mt19937 rng(seq);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    for (int u = 0; u < width; ++u) row[u] = noise(rng);
+    noise_ready_[e][v] = 1;
+  }
+  return row;
 }
 
 void StereoRenderer::RenderRows(const World& world, Eye eye, int row_begin, int row_end,
@@ -221,13 +255,9 @@ void StereoRenderer::RenderRows(const World& world, Eye eye, int row_begin, int 
   const Eigen::Vector3d origin = pose.translation();
   const double cx = calibration_.cx - (eye == Eye::kRight ? calibration_.cx_offset : 0.0);
   for (int v = row_begin; v < row_end; ++v) {
-    // Noise per (seed, eye, row): the same image whichever thread renders it.
-    std::seed_seq seq{options_.seed, static_cast<uint32_t>(eye), static_cast<uint32_t>(v)};
-    std::mt19937 rng(seq);
-    std::normal_distribution<double> noise(0.0, 1.0);
+    const double* noise = RowNoise(eye, v);
     auto* row = image->ptr<uint8_t>(v - row_begin);
     const int n = options_.supersampling;
-    for (int u = 0; u < col_begin; ++u) noise(rng);  // the same noise as in the whole image
     for (int u = col_begin; u < col_end; ++u) {
       // A real pixel integrates light over its area: average n x n rays on a regular sub-grid.
       // Point sampling instead aliases fine texture at range, which locks SGBM's sub-pixel
@@ -243,7 +273,7 @@ void StereoRenderer::RenderRows(const World& world, Eye eye, int row_begin, int 
         }
       }
       shade /= n * n;
-      const double grey = kGreyScale * shade + options_.noise_stddev * noise(rng);
+      const double grey = kGreyScale * shade + options_.noise_stddev * noise[u];
       row[u - col_begin] = static_cast<uint8_t>(std::clamp(std::lround(grey), 0L, 255L));
     }
   }

@@ -106,6 +106,35 @@ TEST(StereoRenderer, AWindowIsThoseOfTheWholeImagesPixels) {
   EXPECT_TRUE(renderer.RenderEye(world, Eye::kRight, cv::Rect(700, 0, 10, 10)).empty());
 }
 
+TEST(StereoRenderer, AMovedRendererRendersWhatANewOneRendersThere) {
+  // The renderer keeps its image noise from frame to frame: moving it must not change what a
+  // new renderer would render at the new pose, windows first or not.
+  Scene scene = Scene::FromString(kOnePerson, "test.yaml");
+  World world;
+  scene.Populate(&world);
+  const RenderOptions options{scene.lighting, scene.seed, 2.0, 40.0, false};
+  StereoRenderer moved(scene.Calibration(), scene.Mount(), options);
+  const cv::Mat window = moved.RenderEye(world, Eye::kLeft, cv::Rect(100, 300, 50, 60));
+  const StereoImages first = moved.Render(world);
+  perception::CameraMount mount = scene.Mount();
+  mount.pan_rad = 0.2;
+  mount.tilt_rad = 0.1;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translate(Eigen::Vector3d(0.3, -0.2, 0.0));
+  moved.SetPose(pose, mount);
+  const StereoImages second = moved.Render(world);
+  StereoRenderer fresh(scene.Calibration(), scene.Mount(), options);
+  fresh.SetPose(pose, mount);
+  const StereoImages expected = fresh.Render(world);
+  EXPECT_EQ(cv::norm(second.left, expected.left, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(second.right, expected.right, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(second.left, first.left, cv::NORM_L1), 0.0);  // it did move
+  const StereoRenderer at_start(scene.Calibration(), scene.Mount(), options);
+  EXPECT_EQ(cv::norm(window, at_start.Render(world).left(cv::Rect(100, 300, 50, 60)),
+                     cv::NORM_INF),
+            0.0);
+}
+
 TEST(StereoRenderer, PersonAppearsShiftedByTheDisparity) {
   const Rendered r = RenderText(kOnePerson);
   World world;

@@ -208,6 +208,9 @@ class Simulation {
   RangeSensors sensors_;
   perception::StereoCalibration calibration_;
   RenderOptions render_options_;
+  // The stereo pair's renderer, made at the first frame and moved for each (it keeps the image
+  // noise it has drawn).
+  mutable std::optional<StereoRenderer> stereo_renderer_;
 
   double time_ = 0;
   std::vector<double> arrival_times_;

@@ -15,6 +15,7 @@
 // strong light with hard shadows, specular highlights and saturated glare patches.
 
 #include <cstdint>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
@@ -76,11 +77,18 @@ class StereoRenderer {
                   int col_end, cv::Mat* image) const;
   double Shade(const World& world, const Eigen::Vector3d& origin,
                const Eigen::Vector3d& direction) const;
+  // Row v's image noise of `eye`: one standard normal draw per pixel from the row's own
+  // generator, seeded by (seed, eye, row) and not by the frame, so equal views render equal
+  // images. The draws are the same for every frame: made once per renderer and kept (they were
+  // ~5 % of a pair's time). Each eye's rows are filled only by the thread rendering that eye.
+  const double* RowNoise(Eye eye, int v) const;
 
   perception::StereoCalibration calibration_;
   perception::CameraMount mount_;
   Eigen::Isometry3d world_from_scene_ = Eigen::Isometry3d::Identity();
   RenderOptions options_;
+  mutable std::vector<double> noise_[2];       // per eye, row-major, width x height
+  mutable std::vector<uint8_t> noise_ready_[2];  // per eye and row
 };
 
 }  // namespace stand_in_line::sim
