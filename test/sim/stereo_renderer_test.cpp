@@ -130,8 +130,7 @@ TEST(StereoRenderer, AMovedRendererRendersWhatANewOneRendersThere) {
   EXPECT_EQ(cv::norm(second.right, expected.right, cv::NORM_INF), 0.0);
   EXPECT_GT(cv::norm(second.left, first.left, cv::NORM_L1), 0.0);  // it did move
   const StereoRenderer at_start(scene.Calibration(), scene.Mount(), options);
-  EXPECT_EQ(cv::norm(window, at_start.Render(world).left(cv::Rect(100, 300, 50, 60)),
-                     cv::NORM_INF),
+  EXPECT_EQ(cv::norm(window, at_start.Render(world).left(cv::Rect(100, 300, 50, 60)), cv::NORM_INF),
             0.0);
 }
 

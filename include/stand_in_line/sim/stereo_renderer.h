@@ -87,7 +87,7 @@ class StereoRenderer {
   perception::CameraMount mount_;
   Eigen::Isometry3d world_from_scene_ = Eigen::Isometry3d::Identity();
   RenderOptions options_;
-  mutable std::vector<double> noise_[2];       // per eye, row-major, width x height
+  mutable std::vector<double> noise_[2];         // per eye, row-major, width x height
   mutable std::vector<uint8_t> noise_ready_[2];  // per eye and row
 };
 
