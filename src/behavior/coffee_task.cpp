@@ -95,6 +95,17 @@ const char* ToString(CoffeeState state) {
   return "?";
 }
 
+CoffeeCamera CameraFor(CoffeeState state) {
+  switch (state) {
+    case CoffeeState::kStandInLine:
+      return CoffeeCamera::kStereo;
+    case CoffeeState::kWaitForCup:
+      return CoffeeCamera::kCupHolder;
+    default:
+      return CoffeeCamera::kNone;
+  }
+}
+
 CoffeeTask::CoffeeTask(CoffeeTaskOptions options, StandInLine line)
     : options_(std::move(options)), line_(std::move(line)), cup_(options_.cup_detector) {
   options_.Validate();

@@ -213,7 +213,9 @@ void CoffeeTaskNode::OnTimer(const ros::TimerEvent& /*event*/) {
   }
   const CoffeeState before = coffee_->state();
   const bool at_line = stand_in_line::sim::AtLine(before);
-  io_->SetPhase(at_line, at_line);
+  // The stereo pair only while the errand looks through it (not while it orders and waits).
+  io_->SetPhase(at_line, stand_in_line::behavior::CameraFor(before) ==
+                             stand_in_line::behavior::CoffeeCamera::kStereo);
   if (!at_line) {  // perception serves the line (as in the trials): no people on the legs
     in.sensing.people.clear();
     in.sensing.fresh_detection = false;

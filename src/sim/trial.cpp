@@ -293,20 +293,17 @@ behavior::StandInLineInput Trial::Sense() {
   in.answer = sim_->TakeAnswer();
   in.servers_free = sim_->ServersFree(service_);
   // The camera runs at the perception period while the robot is at the line, not during the
-  // errand's navigation legs. Its frames are the stereo module's while the stand-in-line
-  // behaviour runs (paper Figure 12), the cup holder's while the errand waits for the cup; while
-  // it orders and thanks nothing looks at them, so none is rendered (a stereo pair and its
-  // detection were 10 % of a coffee run's CPU there).
+  // errand's navigation legs; which camera, behavior::CameraFor says (while it orders and thanks
+  // none is rendered: a stereo pair and its detection were 10 % of a coffee run's CPU there).
   holder_frame_ = false;
   if (script || !LinePhase()) {
     next_perception_ = sim_->Time();  // the first frame comes as soon as it is needed
   } else if (sim_->Time() + 1e-9 >= next_perception_) {
     next_perception_ += config_->robot_loop.perception_period_s;
-    if (!coffee_ || coffee_->state() == behavior::CoffeeState::kStandInLine) {
-      Perceive(&in);
-    } else {
-      holder_frame_ = coffee_->state() == behavior::CoffeeState::kWaitForCup;
-    }
+    const behavior::CoffeeCamera camera =
+        coffee_ ? behavior::CameraFor(coffee_->state()) : behavior::CoffeeCamera::kStereo;
+    if (camera == behavior::CoffeeCamera::kStereo) Perceive(&in);
+    holder_frame_ = camera == behavior::CoffeeCamera::kCupHolder;
   }
   return in;
 }

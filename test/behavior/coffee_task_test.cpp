@@ -125,6 +125,17 @@ TEST(CoffeeTask, HappyPathFollowsTable2) {
   EXPECT_NE(e.out.back().reason.find("announced"), std::string::npos);
 }
 
+TEST(CoffeeTask, EachStateLooksThroughOneCamera) {
+  // The stereo pair only in line, the holder only while waiting for the cup, else nothing.
+  for (int k = 0; k <= static_cast<int>(CoffeeState::kFailed); ++k) {
+    const auto state = static_cast<CoffeeState>(k);
+    const CoffeeCamera expected = state == CoffeeState::kStandInLine  ? CoffeeCamera::kStereo
+                                  : state == CoffeeState::kWaitForCup ? CoffeeCamera::kCupHolder
+                                                                      : CoffeeCamera::kNone;
+    EXPECT_EQ(CameraFor(state), expected) << ToString(state);
+  }
+}
+
 TEST(CoffeeTask, WaitsForTheCupUntilTheImageChanges) {
   Errand e;
   e.Run(2000);

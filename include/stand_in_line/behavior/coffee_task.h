@@ -83,6 +83,13 @@ enum class CoffeeState {
 };
 const char* ToString(CoffeeState state);
 
+// The camera the errand looks through in each state (paper Figure 12): the stereo pair while it
+// stands in line (the stereo module's people), the cup holder while it waits for the cup, and
+// none while it orders, thanks or drives (nothing looks at the frames then). The headless trials
+// and the ROS coffee task both render or enable only this camera.
+enum class CoffeeCamera { kNone, kStereo, kCupHolder };
+CoffeeCamera CameraFor(CoffeeState state);
+
 struct CoffeeTaskOutput {
   std::optional<social::Pose2> goal;  // motion / navigation goal, map frame
   std::optional<Velocity> velocity;   // direct velocity command (in line)
