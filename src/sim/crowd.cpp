@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "stand_in_line/perception/person.h"
 #include "stand_in_line/sim/world.h"
@@ -254,7 +256,7 @@ void Crowd::Step(double t, double dt) {
     if (head.serving && t_end >= head.service_end - 1e-9) {  // (sums of dt round down)
       head.serving = false;
       head.role = Role::kLeaving;
-      head.exit = ExitFrom(Position(line_geometry_.service), line_geometry_.leave_side);
+      head.exit = HeadExit();
       line_.erase(line_.begin());
       if (robot_in_line_ && robot_place_ > 0) --robot_place_;
     }
@@ -281,10 +283,33 @@ void Crowd::Step(double t, double dt) {
   }
 }
 
-Eigen::Vector2d Crowd::ExitFrom(const Eigen::Vector2d& at, int side) const {
+Eigen::Vector2d Crowd::ExitFrom(const Eigen::Vector2d& at, int side,
+                                std::optional<double> back_yaw) const {
   const double dir = line_geometry_.direction;
-  return at + options_.leave_distance_m * (side >= 0 ? 1.0 : -1.0) *
-                  Eigen::Vector2d(-std::sin(dir), std::cos(dir));
+  const Eigen::Vector2d across =
+      (side >= 0 ? 1.0 : -1.0) * Eigen::Vector2d(-std::sin(dir), std::cos(dir));
+  const Eigen::Vector2d first = at + options_.leave_distance_m * across;
+  if (!line_geometry_.path_free) return first;
+  std::vector<Eigen::Vector2d> ways = {across};
+  if (back_yaw) ways.emplace_back(std::cos(*back_yaw), std::sin(*back_yaw));
+  ways.push_back(-across);
+  for (const Eigen::Vector2d& way : ways) {
+    const Eigen::Vector2d exit = at + options_.leave_distance_m * way;
+    if (line_geometry_.path_free(at, exit)) return exit;
+  }
+  return first;  // boxed in: the first way, as without a map
+}
+
+Eigen::Vector2d Crowd::HeadExit() const {
+  return ExitFrom(Position(line_geometry_.service), line_geometry_.leave_side);
+}
+
+Eigen::Vector2d Crowd::ServerExit(int server) const {
+  if (server < 0 || server >= NumServers()) {
+    throw std::out_of_range("Crowd::ServerExit: no server " + std::to_string(server));
+  }
+  const social::Pose2& pose = line_geometry_.servers[server];
+  return ExitFrom(Position(pose), ServerLeaveSide(server), pose.yaw + M_PI);
 }
 
 int Crowd::ServerLeaveSide(int server) const {
@@ -323,7 +348,7 @@ void Crowd::StepAtServer(Member* m, double t_end, double dt) {
   } else if (t_end >= m->service_end - 1e-9) {  // (sums of dt round down)
     m->serving = false;
     m->role = Role::kLeaving;
-    m->exit = ExitFrom(Position(server), ServerLeaveSide(m->server));
+    m->exit = ServerExit(m->server);
     m->server = -1;
   }
 }

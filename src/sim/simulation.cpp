@@ -4,11 +4,13 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
 
 #include "stand_in_line/navigation/geometry.h"
+#include "stand_in_line/navigation/grid_planner.h"
 #include "stand_in_line/perception/person.h"
 #include "stand_in_line/sim/map_boxes.h"
 
@@ -30,6 +32,20 @@ ServiceLine LineOf(const Scenario& scenario, int index) {
     line.servers.push_back(scenario.service_points[server].pose);
   }
   return line;
+}
+
+// Whether a person (0.25 m: the widest torso's half width, girth 1.15) walks straight from a to
+// b clear of the map's walls (sampled every 5 cm; unknown cells count as walls).
+bool PathKeepsClear(navigation::GridPlanner* walls, const Eigen::Vector2d& a,
+                    const Eigen::Vector2d& b) {
+  constexpr double kPersonRadius = 0.25;  // [m]
+  const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.05)));
+  for (int k = 0; k <= steps; ++k) {
+    if (walls->Clearance(a + (b - a) * (static_cast<double>(k) / steps)) < kPersonRadius) {
+      return false;
+    }
+  }
+  return true;
 }
 
 // The point at arc length s [m] along the line (service position first, the polyline, then the
@@ -146,6 +162,9 @@ Simulation::Simulation(const Scenario& scenario, const RobotModel& robot, Simula
   render_options_.parallel = false;  // trials run in parallel instead (--jobs)
   render_options_.supersampling = options_.supersampling;
 
+  // Served people leave through free floor, not through the map's walls.
+  const auto walls =
+      std::make_shared<navigation::GridPlanner>(scenario_.map, navigation::GridPlannerOptions{});
   for (int c = 0; c < static_cast<int>(scenario_.service_points.size()); ++c) {
     const ServicePointSpec& sp = scenario_.service_points[c];
     if (!IsLine(c) && sp.people_in_line > 0) {  // (Scenario::Load rejects it; a built one may not)
@@ -155,7 +174,10 @@ Simulation::Simulation(const Scenario& scenario, const RobotModel& robot, Simula
     CrowdOptions o = crowd;
     o.service_time_min_s = sp.service_time_min_s;
     o.service_time_max_s = sp.service_time_max_s;
-    const ServiceLine line = LineOf(scenario_, c);
+    ServiceLine line = LineOf(scenario_, c);
+    line.path_free = [walls](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      return PathKeepsClear(walls.get(), a, b);
+    };
     crowds_.push_back(
         std::make_unique<Crowd>(o, space, line, static_cast<std::uint32_t>(seed * 613 + c)));
     world_index_.emplace_back();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -298,6 +299,55 @@ TEST(CrowdTest, ServedAtServersTheyLeaveSidewaysAndTheNextTakesTheFreedServer) {
   // The third went to a server once one freed, and was served there.
   EXPECT_GE(third_server, 0);
   EXPECT_TRUE(crowd.LineOrder().empty());
+}
+
+TEST(CrowdTest, ServedPeopleLeaveTheFirstFreeWay) {
+  CrowdOptions o;  // leave_distance_m 3
+  ServiceLine line = FedLine();
+  // No map: the sideways rule (server 0 at +y leaves to +y, server 1 to -y; the head to its
+  // leave_side, clockwise of the line's direction: -y).
+  {
+    const Crowd crowd(o, social::PersonalSpace::Default(), line, 1);
+    EXPECT_LT((crowd.ServerExit(0) - Eigen::Vector2d(6.5, 4.0)).norm(), 1e-9);
+    EXPECT_LT((crowd.ServerExit(1) - Eigen::Vector2d(6.5, -4.0)).norm(), 1e-9);
+    EXPECT_LT((crowd.HeadExit() - Eigen::Vector2d(5.0, -3.0)).norm(), 1e-9);
+    EXPECT_THROW(crowd.ServerExit(2), std::out_of_range);
+  }
+  // A wall along y = -2: server 1's side is blocked, so it leaves straight back from the
+  // counter (-x); server 0 keeps its side.
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> asked;
+  line.path_free = [&asked](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    asked.emplace_back(a, b);
+    return std::min(a.y(), b.y()) > -2.0;
+  };
+  {
+    const Crowd crowd(o, social::PersonalSpace::Default(), line, 1);
+    EXPECT_LT((crowd.ServerExit(0) - Eigen::Vector2d(6.5, 4.0)).norm(), 1e-9);
+    EXPECT_LT((crowd.ServerExit(1) - Eigen::Vector2d(3.5, -1.0)).norm(), 1e-9);
+    ASSERT_FALSE(asked.empty());
+    EXPECT_LT((asked.back().first - Eigen::Vector2d(6.5, -1.0)).norm(), 1e-9);  // from the server
+  }
+  // Walls at y = -2 and x = 4: back is blocked too, so it leaves to the other side.
+  line.path_free = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return std::min(a.y(), b.y()) > -2.0 && std::min(a.x(), b.x()) > 4.0;
+  };
+  {
+    const Crowd crowd(o, social::PersonalSpace::Default(), line, 1);
+    EXPECT_LT((crowd.ServerExit(1) - Eigen::Vector2d(6.5, 2.0)).norm(), 1e-9);
+  }
+  // Boxed in: the first way, as without a map.
+  line.path_free = [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return false; };
+  {
+    const Crowd crowd(o, social::PersonalSpace::Default(), line, 1);
+    EXPECT_LT((crowd.ServerExit(1) - Eigen::Vector2d(6.5, -4.0)).norm(), 1e-9);
+  }
+  // The head at the service position has no "back" (the line is there): its other side.
+  ServiceLine single = Line();
+  single.path_free = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return std::min(a.y(), b.y()) > -2.0;
+  };
+  const Crowd crowd(o, social::PersonalSpace::Default(), single, 1);
+  EXPECT_LT((crowd.HeadExit() - Eigen::Vector2d(5.0, 3.0)).norm(), 1e-9);
 }
 
 TEST(CrowdTest, RobotAtTheHeadOfAFedLineWaitsForItsOwnTurn) {

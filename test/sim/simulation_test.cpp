@@ -349,6 +349,53 @@ TEST(Simulation, ALineFeedsItsServersWhichGetNoPeopleOfTheirOwn) {
   }
 }
 
+TEST(Simulation, ServedPeopleLeaveOverFreeFloorInEveryShippedScenario) {
+  // Every exit of every line of every shipped scenario: each map cell within 0.2 m of the way
+  // out is free floor (feeds.yaml's second till used to send people 3 m south through the
+  // foyer's wall).
+  const auto clear = [](const navigation::OccupancyMap& map, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+    for (double f = 0.0; f <= 1.0; f += 0.01) {
+      const Eigen::Vector2d p = a + f * (b - a);
+      for (double dx = -0.2; dx <= 0.2 + 1e-9; dx += 0.05) {
+        for (double dy = -0.2; dy <= 0.2 + 1e-9; dy += 0.05) {
+          if (std::hypot(dx, dy) > 0.2 + 1e-9) continue;
+          if (map.StateAt(p + Eigen::Vector2d(dx, dy)) != navigation::CellState::kFree) {
+            return false;
+          }
+        }
+      }
+    }
+    return true;
+  };
+  int exits = 0;
+  for (const std::string name :
+       {"empty", "straight_1", "straight_2", "straight_3", "straight_4", "straight_5", "straight_6",
+        "backwards", "bent", "bystander", "late_arrival", "harsh", "feeds", "coffee",
+        "coffee_quiet", "coffee_corridor", "coffee_harsh", "coffee_short"}) {
+    const Scenario scenario = Scenario::Load(kSource + "/data/scenarios/" + name + ".yaml");
+    const TrialConfig& c = Config();
+    const Simulation sim(scenario, *c.robot, c.simulation, c.crowd, c.base, c.space, 1);
+    for (int line = 0; line < static_cast<int>(scenario.service_points.size()); ++line) {
+      if (!sim.IsLine(line)) continue;
+      const Crowd& crowd = sim.crowd(line);
+      const social::Pose2& at = scenario.service_points[line].pose;
+      if (crowd.NumServers() == 0) {
+        EXPECT_TRUE(clear(scenario.map, {at.x, at.y}, crowd.HeadExit())) << name;
+        ++exits;
+      }
+      const std::vector<int> servers = scenario.Servers(line);
+      for (int k = 0; k < crowd.NumServers(); ++k) {
+        const social::Pose2& till = scenario.service_points[servers[k]].pose;
+        EXPECT_TRUE(clear(scenario.map, {till.x, till.y}, crowd.ServerExit(k)))
+            << name << " server " << k;
+        ++exits;
+      }
+    }
+  }
+  EXPECT_EQ(exits, 19);
+}
+
 TEST(Simulation, TheAttendantTakesTheOrderAtAServerNotAtTheWaitSpot) {
   {
     const auto sim = Make(FedLine(0, "[33.4, 3.5, 0.0]"));  // the robot at the post, the head

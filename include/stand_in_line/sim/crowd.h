@@ -14,6 +14,7 @@
 // Deterministic: time is handed in (Step), randomness comes from the seed only.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <random>
 #include <string>
@@ -68,6 +69,10 @@ struct ServiceLine {
   // line's axis, so as not to cross the other servers and the wait spot (on the axis: to
   // `leave_side`).
   std::vector<social::Pose2> servers;
+  // Whether a served person can walk straight from the first point to the second (e.g. no wall
+  // in the way). A leaving person takes the first free way of: the side above; for a server,
+  // straight back from the counter; the other side. Empty: every way is free.
+  std::function<bool(const Eigen::Vector2d&, const Eigen::Vector2d&)> path_free;
 };
 
 class Crowd {
@@ -123,6 +128,10 @@ class Crowd {
   // [m] how far along the line (from the service position) the point nearest to `p` lies.
   double ArcLength(const Eigen::Vector2d& p) const { return Project(p); }
   int RobotPlace() const { return robot_place_; }
+  // Where the head served at the service position, or a person served at `server`, walks to
+  // when leaving (see ServiceLine::path_free). Throws std::out_of_range for no such server.
+  Eigen::Vector2d HeadExit() const;
+  Eigen::Vector2d ServerExit(int server) const;
 
   int NumPeople() const { return static_cast<int>(people_.size()); }
   PersonSpec Spec(int index) const;  // current pose included
@@ -162,8 +171,10 @@ class Crowd {
   social::Pose2 StandBehind(const Member& m, const social::Pose2& ahead) const;
   void WalkTowards(Member* m, const Eigen::Vector2d& target, double stand_yaw, double dt) const;
   // Where a person served at `at` walks to when leaving: leave_distance_m across the line's
-  // direction, to `side` (+1 = counter-clockwise of it).
-  Eigen::Vector2d ExitFrom(const Eigen::Vector2d& at, int side) const;
+  // direction, to `side` (+1 = counter-clockwise of it), or, where ServiceLine::path_free says
+  // that way is blocked, `back_yaw` (if given) or the other side.
+  Eigen::Vector2d ExitFrom(const Eigen::Vector2d& at, int side,
+                           std::optional<double> back_yaw = std::nullopt) const;
   // The side a person served at `server` leaves to: away from the line's axis.
   int ServerLeaveSide(int server) const;
   // A line with servers: the head waiting at the wait spot goes to the first free server.
