@@ -182,8 +182,10 @@ std::optional<RayHit> World::RayCast(const Eigen::Vector3d& from, const Eigen::V
   const Eigen::Vector3d end_point = from + length * u;
   const Eigen::Vector3d seg_lo = from.cwiseMin(end_point), seg_hi = from.cwiseMax(end_point);
   // The ray's reciprocal direction, for a quick test against each box's axis-aligned bounds
-  // (multiplications instead of the exact test's divisions in the box's turned frame).
-  const Eigen::Vector3d inv(1.0 / u.x(), 1.0 / u.y(), 1.0 / u.z());
+  // (multiplications instead of the exact test's divisions in the box's turned frame); worked
+  // out at the first box the segment's bounds overlap (short rays, e.g. sonar, mostly have none).
+  Eigen::Vector3d inv = Eigen::Vector3d::Zero();
+  bool have_inv = false;
   for (const BoxFrame& box : box_frames_) {
     // The segment's bounding box must overlap the box's (most walls are far from a short ray).
     if ((seg_hi.array() < box.lo.array()).any() || (seg_lo.array() > box.hi.array()).any()) {
@@ -191,6 +193,10 @@ std::optional<RayHit> World::RayCast(const Eigen::Vector3d& from, const Eigen::V
     }
     // ... and the ray must cross those bounds, with a margin far above rounding, so that only
     // boxes the exact test below would miss are skipped.
+    if (!have_inv) {
+      inv = Eigen::Vector3d(1.0 / u.x(), 1.0 / u.y(), 1.0 / u.z());
+      have_inv = true;
+    }
     {
       double t_lo = 0.0, t_hi = length;
       for (int i = 0; i < 3; ++i) {

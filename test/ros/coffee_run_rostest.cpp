@@ -2,9 +2,11 @@
 // reason; then the BuyCoffee goal to the scenario's order place, as order_coffee sends it; the
 // errand must deliver the cup (the action succeeds, the simulator's sim/cup_in_holder is true, the
 // robot's own estimate (tf map -> base_link) is back within 1 m of the order place), passing
-// through Table 2's steps.
+// through Table 2's steps, with the stereo pair on only while it stands in line
+// (behavior::CameraFor).
 
 #include <cmath>
+#include <mutex>
 #include <set>
 #include <string>
 
@@ -59,8 +61,19 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
   goal.deliver_to.pose.orientation.w = std::cos(place.yaw / 2);
   std::set<int> steps;
   std::string log;
+  // stereo/enable as it changes, with the errand's state at the time.
+  std::mutex mutex;
+  std::string state;
+  std::set<std::string> stereo_on_in, stereo_off_in;
+  ros::Subscriber enable_sub =
+      nh.subscribe<std_msgs::Bool>("stereo/enable", 10, [&](const std_msgs::BoolConstPtr& b) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        (b->data ? stereo_on_in : stereo_off_in).insert(state);
+      });
   client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
                   [&](const stand_in_line::BuyCoffeeFeedbackConstPtr& f) {
+                    const std::lock_guard<std::mutex> lock(mutex);
+                    state = f->state.substr(0, f->state.find('/'));  // "stand_in_line/..."
                     steps.insert(f->step);
                     log += std::to_string(ros::Time::now().toSec()) + " step " +
                            std::to_string(f->step) + " " + f->state + ": " + f->detail + "\n";
@@ -83,6 +96,11 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
   EXPECT_LT(std::hypot(t.transform.translation.x - place.x, t.transform.translation.y - place.y),
             1.0);
   for (int step : {2, 3, 5, 6, 7, 8}) EXPECT_TRUE(steps.count(step)) << step << "\n" << log;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    EXPECT_EQ(stereo_on_in, std::set<std::string>{"stand_in_line"}) << log;
+    EXPECT_TRUE(stereo_off_in.count("place_order")) << log;
+  }
   std::printf("coffee run: %.0f s wall, %.0f s ROS time\n%s",
               (ros::WallTime::now() - start).toSec(), ros::Time::now().toSec(), log.c_str());
 }
