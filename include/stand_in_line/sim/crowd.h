@@ -41,7 +41,7 @@ struct CrowdOptions {
   double service_time_max_s = 15.0;
   double bystander_turn_rate_hz = 0.1;   // [1/s] mean rate of a bystander's turns (Poisson)
   double bystander_turn_max_deg = 90.0;  // [deg] a turn is uniform in +- this
-  double leave_distance_m = 3.0;  // [m] a served person walks this far sideways, then is gone
+  double leave_distance_m = 3.0;         // [m] a served person walks this far away, then is gone
   // [m] walking people keep this much free space between their torso (taken as a 0.25 m radius)
   // and the robot's base: they walk around the robot, or wait, rather than into it (chosen: a
   // hand's breadth, people pass a slow machine closely but do not brush it).
