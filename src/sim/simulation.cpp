@@ -34,20 +34,6 @@ ServiceLine LineOf(const Scenario& scenario, int index) {
   return line;
 }
 
-// Whether a person (0.25 m: the widest torso's half width, girth 1.15) walks straight from a to
-// b clear of the map's walls (sampled every 5 cm; unknown cells count as walls).
-bool PathKeepsClear(navigation::GridPlanner* walls, const Eigen::Vector2d& a,
-                    const Eigen::Vector2d& b) {
-  constexpr double kPersonRadius = 0.25;  // [m]
-  const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.05)));
-  for (int k = 0; k <= steps; ++k) {
-    if (walls->Clearance(a + (b - a) * (static_cast<double>(k) / steps)) < kPersonRadius) {
-      return false;
-    }
-  }
-  return true;
-}
-
 // The point at arc length s [m] along the line (service position first, the polyline, then the
 // last direction extended).
 Eigen::Vector2d PointAlong(const ServiceLine& line, double s) {
@@ -162,9 +148,12 @@ Simulation::Simulation(const Scenario& scenario, const RobotModel& robot, Simula
   render_options_.parallel = false;  // trials run in parallel instead (--jobs)
   render_options_.supersampling = options_.supersampling;
 
-  // Served people leave through free floor, not through the map's walls.
-  const auto walls =
-      std::make_shared<navigation::GridPlanner>(scenario_.map, navigation::GridPlannerOptions{});
+  // Served people leave through free floor, not through the map's walls: the planner's clearance
+  // map, for a person (0.25 m: the widest torso's half width, girth 1.15) instead of the robot.
+  navigation::GridPlannerOptions person;
+  person.robot_radius_m = 0.25;
+  person.inflation_margin_m = 0.0;
+  const auto walls = std::make_shared<navigation::GridPlanner>(scenario_.map, person);
   for (int c = 0; c < static_cast<int>(scenario_.service_points.size()); ++c) {
     const ServicePointSpec& sp = scenario_.service_points[c];
     if (!IsLine(c) && sp.people_in_line > 0) {  // (Scenario::Load rejects it; a built one may not)
@@ -176,7 +165,7 @@ Simulation::Simulation(const Scenario& scenario, const RobotModel& robot, Simula
     o.service_time_max_s = sp.service_time_max_s;
     ServiceLine line = LineOf(scenario_, c);
     line.path_free = [walls](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-      return PathKeepsClear(walls.get(), a, b);
+      return walls->PathClear({a, b});
     };
     crowds_.push_back(
         std::make_unique<Crowd>(o, space, line, static_cast<std::uint32_t>(seed * 613 + c)));
