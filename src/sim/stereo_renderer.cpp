@@ -129,9 +129,8 @@ double Albedo(const RayHit& hit, uint32_t seed, double texture_scale, double* sp
       *specular = 1.0;
       return 0.50 * (1.0 + 0.9 * texture_scale * Fbm(hit.point, 5.0, 5, seed + 4));
     case Material::kFloor:
-      // local_point: the hit on the plane z = 0 exactly (point's z is a rounding error away).
       *specular = 1.2;
-      return 0.40 * (1.0 + 1.0 * texture_scale * Fbm(hit.local_point, 3.0, 5, seed + 5));
+      return 0.40 * (1.0 + 1.0 * texture_scale * Fbm(hit.point, 3.0, 5, seed + 5));
     case Material::kCup:
       *specular = 0.5;
       return 0.90 * (1.0 + 0.05 * texture_scale * Fbm(hit.point, 40.0, 2, seed + 6));
@@ -223,8 +222,7 @@ double StereoRenderer::Shade(const World& world, const Eigen::Vector3d& origin,
     value += specular * 0.6 * std::pow(std::max(0.0, hit->normal.dot(half)), 40.0);
     if (hit->material == Material::kFloor || hit->material == Material::kBox) {
       // Glare: reflections of the window, saturating whole patches of the surface.
-      const Eigen::Vector3d& p = hit->material == Material::kFloor ? hit->local_point : hit->point;
-      const double g = Fbm(p, 0.7, 2, options_.seed + 99);
+      const double g = Fbm(hit->point, 0.7, 2, options_.seed + 99);
       if (g > 0.15) value += 8.0 * (g - 0.15);
     }
   }

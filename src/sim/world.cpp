@@ -177,6 +177,7 @@ std::optional<RayHit> World::RayCast(const Eigen::Vector3d& from, const Eigen::V
     const Eigen::Vector3d p = from + t * u;
     if (std::abs(p.x()) <= kFloorHalfExtent && std::abs(p.y()) <= kFloorHalfExtent) {
       consider(t, Eigen::Vector3d::UnitZ(), Eigen::Vector3d(p.x(), p.y(), 0.0), Material::kFloor);
+      if (best) best->point.z() = 0.0;  // on the plane exactly (from + t u is a rounding off it)
     }
   }
   const Eigen::Vector3d end_point = from + length * u;

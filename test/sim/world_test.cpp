@@ -130,6 +130,12 @@ TEST(World, MaterialsAndIndices) {
   EXPECT_EQ(floor->material, Material::kFloor);
   EXPECT_NEAR(floor->point.z(), 0.0, 1e-4);
   EXPECT_NEAR(floor->normal.z(), 1.0, 1e-6);
+  // A slanted ray to the floor ends on the plane exactly (the renderer's floor texture then
+  // needs only one lattice plane).
+  const auto slanted = world.RayCast({-0.89, -2.89, 1.4}, {2.85, -5.91, -0.37});
+  ASSERT_TRUE(slanted);
+  EXPECT_EQ(slanted->material, Material::kFloor);
+  EXPECT_EQ(slanted->point.z(), 0.0);
   // Above everyone: nothing.
   EXPECT_FALSE(Horizontal(world, {0.0, 0.0, 2.5}, Eigen::Vector3d::UnitX()));
 }
