@@ -180,35 +180,30 @@ std::optional<RayHit> World::RayCast(const Eigen::Vector3d& from, const Eigen::V
       if (best) best->point.z() = 0.0;  // on the plane exactly (from + t u is a rounding off it)
     }
   }
+  // A box is tested exactly only if the ray crosses its axis-aligned bounds: first the
+  // segment's own bounds must overlap them (six comparisons; most walls are far from a short
+  // ray, e.g. sonar), then a slab test with the reciprocal direction (multiplications instead of
+  // the exact test's divisions in the box's turned frame) with a margin far above rounding, so
+  // that only boxes the exact test below would miss are skipped.
   const Eigen::Vector3d end_point = from + length * u;
   const Eigen::Vector3d seg_lo = from.cwiseMin(end_point), seg_hi = from.cwiseMax(end_point);
-  // The ray's reciprocal direction, for a quick test against each box's axis-aligned bounds
-  // (multiplications instead of the exact test's divisions in the box's turned frame); worked
-  // out at the first box the segment's bounds overlap (short rays, e.g. sonar, mostly have none).
-  Eigen::Vector3d inv = Eigen::Vector3d::Zero();
-  bool have_inv = false;
-  for (const BoxFrame& box : box_frames_) {
-    // The segment's bounding box must overlap the box's (most walls are far from a short ray).
+  const Eigen::Vector3d inv(1.0 / u.x(), 1.0 / u.y(), 1.0 / u.z());
+  const auto crosses_bounds = [&](const BoxFrame& box) {
     if ((seg_hi.array() < box.lo.array()).any() || (seg_lo.array() > box.hi.array()).any()) {
-      continue;
+      return false;
     }
-    // ... and the ray must cross those bounds, with a margin far above rounding, so that only
-    // boxes the exact test below would miss are skipped.
-    if (!have_inv) {
-      inv = Eigen::Vector3d(1.0 / u.x(), 1.0 / u.y(), 1.0 / u.z());
-      have_inv = true;
+    double t_lo = 0.0, t_hi = length;
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(inv[i])) continue;  // parallel: the segment's bounds covered it
+      double t1 = (box.lo[i] - from[i]) * inv[i], t2 = (box.hi[i] - from[i]) * inv[i];
+      if (t1 > t2) std::swap(t1, t2);
+      t_lo = std::max(t_lo, t1);
+      t_hi = std::min(t_hi, t2);
     }
-    {
-      double t_lo = 0.0, t_hi = length;
-      for (int i = 0; i < 3; ++i) {
-        if (!std::isfinite(inv[i])) continue;  // parallel: the segment box test covers it
-        double t1 = (box.lo[i] - from[i]) * inv[i], t2 = (box.hi[i] - from[i]) * inv[i];
-        if (t1 > t2) std::swap(t1, t2);
-        t_lo = std::max(t_lo, t1);
-        t_hi = std::min(t_hi, t2);
-      }
-      if (t_lo > t_hi + 1e-6) continue;
-    }
+    return t_lo <= t_hi + 1e-6;
+  };
+  for (const BoxFrame& box : box_frames_) {
+    if (!crosses_bounds(box)) continue;
     // Slab test in the box's frame (turned by its yaw about +z).
     const Eigen::Vector3d o = from - box.center;
     const Eigen::Vector3d p(box.c * o.x() + box.s * o.y(), -box.s * o.x() + box.c * o.y(), o.z());
