@@ -37,17 +37,16 @@ cv::Mat ToGrey(const cv::Mat& image, const char* which) {
 // a = xr - i0.
 struct Taps {
   static constexpr int kMax = 31;  // refine_window's upper bound
-  int n = 0;                       // taps in the patch row
   int i0[kMax];
   double a[kMax];
   int begin = 0, end = 0;  // taps [begin, end) have both samples inside the image (i0 grows with k)
 };
 
 void SampleTaps(int x, int h, double d, int width, Taps* taps) {
-  taps->n = 2 * h + 1;
-  taps->begin = taps->n;
+  const int n = 2 * h + 1;  // taps in a patch row
+  taps->begin = n;
   taps->end = 0;
-  for (int k = 0; k < taps->n; ++k) {
+  for (int k = 0; k < n; ++k) {
     const double xr = x + (k - h) - d;
     int i0 = static_cast<int>(xr);
     if (xr < i0) --i0;  // floor, exactly, without a libm call

@@ -288,16 +288,14 @@ Eigen::Vector2d Crowd::ExitFrom(const Eigen::Vector2d& at, int side,
   const double dir = line_geometry_.direction;
   const Eigen::Vector2d across =
       (side >= 0 ? 1.0 : -1.0) * Eigen::Vector2d(-std::sin(dir), std::cos(dir));
-  const Eigen::Vector2d first = at + options_.leave_distance_m * across;
-  if (!line_geometry_.path_free) return first;
   std::vector<Eigen::Vector2d> ways = {across};
   if (back_yaw) ways.emplace_back(std::cos(*back_yaw), std::sin(*back_yaw));
   ways.push_back(-across);
   for (const Eigen::Vector2d& way : ways) {
     const Eigen::Vector2d exit = at + options_.leave_distance_m * way;
-    if (line_geometry_.path_free(at, exit)) return exit;
+    if (!line_geometry_.path_free || line_geometry_.path_free(at, exit)) return exit;
   }
-  return first;  // boxed in: the first way, as without a map
+  return at + options_.leave_distance_m * across;  // boxed in: the first way, as without a map
 }
 
 Eigen::Vector2d Crowd::HeadExit() const {

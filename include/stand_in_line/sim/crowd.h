@@ -67,7 +67,7 @@ struct ServiceLine {
   // head is served at `service`. Else `service` is where the head waits (nobody is served
   // there), and a person served at a server leaves sideways (across `direction`) away from the
   // line's axis, so as not to cross the other servers and the wait spot (on the axis: to
-  // `leave_side`).
+  // `leave_side`), unless path_free says that way is blocked.
   std::vector<social::Pose2> servers;
   // Whether a served person can walk straight from the first point to the second (e.g. no wall
   // in the way). A leaving person takes the first free way of: the side above; for a server,

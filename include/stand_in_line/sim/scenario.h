@@ -17,7 +17,8 @@
 //       feeds: [kiosk, kiosk2]     # optional: this is one line feeding several servers (a
 //                                  # bank's queue): its head waits at `pose` (a "wait here"
 //                                  # spot, no counter) and is served at whichever of the named
-//                                  # service points frees first, then leaves sideways. Each
+//                                  # service points frees first, then leaves (sideways, or
+//                                  # the first other way clear of the map's walls). Each
 //                                  # name must be another service point with people_in_line 0
 //                                  # and no feeds of its own, fed by this line only; a fed point
 //                                  # is then no line of its own (arrivals never join it, the
