@@ -95,6 +95,11 @@ const char* ToString(CoffeeState state) {
   return "?";
 }
 
+bool AtLine(CoffeeState state) {
+  return state == CoffeeState::kStandInLine || state == CoffeeState::kPlaceOrder ||
+         state == CoffeeState::kWaitForCup || state == CoffeeState::kThank;
+}
+
 CoffeeCamera CameraFor(CoffeeState state) {
   switch (state) {
     case CoffeeState::kStandInLine:

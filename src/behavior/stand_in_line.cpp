@@ -178,6 +178,12 @@ const char* ToString(LineState state) {
   return "?";
 }
 
+bool InLineState(LineState state) {
+  return state == LineState::kInLine || state == LineState::kAskInLine ||
+         state == LineState::kPass || state == LineState::kWaitForServer ||
+         state == LineState::kGoToServer || state == LineState::kDone;
+}
+
 // --- the machine -------------------------------------------------------------------------------
 
 StandInLine::StandInLine(StandInLineOptions options, social::LineModel model, StandInLineTask task)

@@ -212,7 +212,7 @@ void CoffeeTaskNode::OnTimer(const ros::TimerEvent& /*event*/) {
     return;
   }
   const CoffeeState before = coffee_->state();
-  const bool at_line = stand_in_line::sim::AtLine(before);
+  const bool at_line = stand_in_line::behavior::AtLine(before);
   // The stereo pair only while the errand looks through it (not while it orders and waits).
   io_->SetPhase(at_line, stand_in_line::behavior::CameraFor(before) ==
                              stand_in_line::behavior::CoffeeCamera::kStereo);
@@ -259,7 +259,7 @@ void CoffeeTaskNode::OnTimer(const ros::TimerEvent& /*event*/) {
     state += "/" + out.line->state_name;
     detail = out.line->reason;
     line_state = out.line->state;
-    if (stand_in_line::sim::InLineState(out.line->state)) {
+    if (stand_in_line::behavior::InLineState(out.line->state)) {
       place = static_cast<int>(coffee_->line().line().size());
     }
   } else if (out.state == CoffeeState::kPlaceOrder || out.state == CoffeeState::kWaitForCup ||

@@ -157,7 +157,7 @@ void StandInLineNode::OnTimer(const ros::TimerEvent& /*event*/) {
   }
   io_->Act(out.goal, out.velocity, out.pan_tilt, out.speech, in.robot);
   const int place =
-      stand_in_line::sim::InLineState(out.state) ? static_cast<int>(line_->line().size()) : -1;
+      stand_in_line::behavior::InLineState(out.state) ? static_cast<int>(line_->line().size()) : -1;
   io_->PublishLine(line_->line(), task_.services.at(static_cast<size_t>(out.service)),
                    out.state_name, *model_, in.robot, place, ros::Time::now());
   if (out.state_name != last_state_ || place != last_place_) {

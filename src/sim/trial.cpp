@@ -58,16 +58,6 @@ void RobotLoopOptions::Validate() const {
   RequireNonNegative(initial_spread_rad, kSection, "initial_spread_rad");
 }
 
-bool InLineState(LineState s) {
-  return s == LineState::kInLine || s == LineState::kAskInLine || s == LineState::kPass ||
-         s == LineState::kWaitForServer || s == LineState::kGoToServer || s == LineState::kDone;
-}
-
-bool AtLine(behavior::CoffeeState cs) {
-  return cs == behavior::CoffeeState::kStandInLine || cs == behavior::CoffeeState::kPlaceOrder ||
-         cs == behavior::CoffeeState::kWaitForCup || cs == behavior::CoffeeState::kThank;
-}
-
 navigation::GoToGoalOptions GoToGoalOptionsOf(const RobotLoopOptions& loop) {
   navigation::GoToGoalOptions o;
   o.turn_in_place_rad = loop.turn_in_place_rad;

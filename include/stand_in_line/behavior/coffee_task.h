@@ -83,6 +83,10 @@ enum class CoffeeState {
 };
 const char* ToString(CoffeeState state);
 
+// The errand is at the line (standing in line, ordering, waiting for the cup, thanking): the
+// robot perceives people and dead-reckons (the laser sees legs, not the map).
+bool AtLine(CoffeeState state);
+
 // The camera the errand looks through in each state (paper Figure 12): the stereo pair while it
 // stands in line (the stereo module's people), the cup holder while it waits for the cup, and
 // none while it orders, thanks or drives (nothing looks at the frames then). The headless trials

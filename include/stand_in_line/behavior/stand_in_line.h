@@ -167,6 +167,9 @@ enum class LineState {
   kFailed,
 };
 const char* ToString(LineState state);
+// The robot stands in line (a trial judge's entry; its place counts): in line, asking, passing,
+// waiting for or going to a server, done.
+bool InLineState(LineState state);
 
 struct StandInLineOutput {
   std::optional<social::Pose2> goal;  // motion goal, map frame (navigation drives there)

@@ -84,13 +84,6 @@ struct TrialConfig {
   static TrialConfig Load(const std::string& package_root);
 };
 
-// The behaviour stands in line (the judge's entry; the robot's place counts): in line, asking,
-// passing, waiting for or going to a server, done.
-bool InLineState(behavior::LineState state);
-// The errand is at the line (standing in line, ordering, waiting for the cup, thanking): the
-// robot perceives people and dead-reckons (the laser sees legs, not the map).
-bool AtLine(behavior::CoffeeState state);
-
 // The go-to-goal driving of the robot loop's options (the gains of config/sim.yaml's robot).
 navigation::GoToGoalOptions GoToGoalOptionsOf(const RobotLoopOptions& loop);
 
