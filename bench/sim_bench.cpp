@@ -1,4 +1,5 @@
-// Benchmarks of the simulator (issue 4 §4): one rendered 320x240 stereo pair, the detector on it,
+// Benchmarks of the simulator (issue 4 §4): one rendered 320x240 stereo pair (and the same view
+// with nobody in it), the detector on it and its stereo stage alone,
 // one control step of the world (people, base, sonar, laser), the judge's clearance rays, and a
 // whole simulated second of the line experiment with sensing and perception in the loop.
 //
@@ -31,15 +32,29 @@ const sim::Scenario& Scenario() {
   return scenario;
 }
 
-std::unique_ptr<sim::Simulation> MakeSimulation() {
+// The same foyer, robot start and view without anybody (the empty line): what the floor and the
+// walls cost the renderer on their own, with no body and no Bullet ray test.
+const sim::Scenario& EmptyScenario() {
+  static const sim::Scenario scenario =
+      sim::Scenario::Load(std::string(SIL_SOURCE_DIR) + "/data/scenarios/empty.yaml");
+  return scenario;
+}
+
+std::unique_ptr<sim::Simulation> MakeSimulation(const sim::Scenario& scenario = Scenario()) {
   const sim::TrialConfig& c = Config();
-  return std::make_unique<sim::Simulation>(Scenario(), *c.robot, c.simulation, c.crowd, c.base,
+  return std::make_unique<sim::Simulation>(scenario, *c.robot, c.simulation, c.crowd, c.base,
                                            c.space, 1);
 }
 
 void BM_RenderStereo(benchmark::State& state) {
   cv::setNumThreads(1);
   const auto sim = MakeSimulation();
+  for (auto _ : state) benchmark::DoNotOptimize(sim->RenderStereo());
+}
+
+void BM_RenderStereoNobody(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto sim = MakeSimulation(EmptyScenario());
   for (auto _ : state) benchmark::DoNotOptimize(sim->RenderStereo());
 }
 
@@ -55,6 +70,19 @@ void BM_DetectRendered(benchmark::State& state) {
     people = r.people.size();
   }
   state.counters["people"] = static_cast<double>(people);
+}
+
+// The stereo stage alone (OpenCV's SGBM and the sub-pixel refinement, the shipped options) on
+// that pair: the part of the detector that any scene costs.
+void BM_DisparityRendered(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto sim = MakeSimulation();
+  const auto frame = sim->RenderStereo();
+  const perception::StereoMatcher matcher(Config().perception.stereo);
+  const int disparities = matcher.options().DisparitiesFor(frame.calibration);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(matcher.Compute(frame.images.left, frame.images.right, disparities));
+  }
 }
 
 void BM_SimulationStep(benchmark::State& state) {
@@ -86,7 +114,9 @@ void BM_TrialSimulatedSecond(benchmark::State& state) {
 }
 
 BENCHMARK(BM_RenderStereo)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderStereoNobody)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DetectRendered)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DisparityRendered)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SimulationStep)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PersonClearance)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TrialSimulatedSecond)->Unit(benchmark::kMillisecond)->MinTime(5.0);
