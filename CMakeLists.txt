@@ -25,7 +25,8 @@ find_package(Bullet REQUIRED)
 find_package(urdfdom REQUIRED)
 
 # --- ROS interfaces: messages, actions, dynamic_reconfigure (all before catkin_package) ---------
-add_message_files(DIRECTORY msg FILES Person.msg PersonArray.msg LineState.msg)
+add_message_files(DIRECTORY msg FILES Person.msg PersonArray.msg LineState.msg LineServers.msg
+                  ServersFree.msg)
 add_action_files(DIRECTORY action FILES StandInLine.action BuyCoffee.action)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
 generate_dynamic_reconfigure_options(cfg/StereoVision.cfg)

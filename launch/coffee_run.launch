@@ -24,8 +24,9 @@
   </node>
 
   <!-- The line behaviour on its own (action stand_in_line), idle until given a goal (by hand,
-       e.g. rostopic pub /stand_in_line/goal); the errand runs its own line step, so do not send
-       it one while an errand runs (both would drive cmd_vel). -->
+       e.g. rosrun stand_in_line join_line _scenario:=...; line_run.launch does that); the errand
+       runs its own line step, so do not send it one while an errand runs (both would drive
+       cmd_vel). -->
   <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen">
     <param name="package_root" value="$(find stand_in_line)"/>
   </node>

@@ -9,3 +9,6 @@ geometry_msgs/Pose2D join    # [m, rad] where the robot joins: behind the end, f
 # The robot's place: 0 = at the head (next to be served), k = k people ahead of it, -1 = not in line.
 int32 robot_place
 string robot_state           # the behaviour's state (behavior/stand_in_line.h: ToString(LineState))
+# A line that feeds several servers: the server the robot goes to (an index into its servers, in
+# the order of the StandInLine goal's or the scenario's), -1 = none.
+int32 robot_server

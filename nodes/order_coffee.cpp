@@ -26,6 +26,7 @@
 #include <ros/ros.h>
 
 #include "stand_in_line/BuyCoffeeAction.h"
+#include "stand_in_line/ros/goal_sender.h"
 #include "stand_in_line/ros/node.h"
 #include "stand_in_line/sim/scenario.h"
 
@@ -75,13 +76,7 @@ int Run() {
 
   if (!automatic && !AskPlace(&place)) return 1;
   Client client(nh, "buy_coffee", true);
-  ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(wait);
-  while (!client.waitForServer(ros::Duration(0.5))) {
-    if (!ros::ok() || ros::WallTime::now() > deadline) {
-      ROS_ERROR("order_coffee: no buy_coffee action server after %.0f s", wait);
-      return 1;
-    }
-  }
+  if (!stand_in_line_ros::WaitForActionServer(client, wait, "order_coffee", "buy_coffee")) return 1;
   stand_in_line::BuyCoffeeGoal goal;
   goal.deliver_to.header.frame_id = frame;
   goal.deliver_to.header.stamp = ros::Time::now();
@@ -100,38 +95,12 @@ int Run() {
                                 f->state.c_str(), f->detail.c_str());
                     std::fflush(stdout);
                   });
-  while (ros::ok() && !client.getState().isDone()) ros::Duration(0.2).sleep();
-  if (!ros::ok()) {
-    std::printf("order_coffee: shut down before the errand ended\n");
-    return 1;
-  }
-  const stand_in_line::BuyCoffeeResultConstPtr result = client.getResult();
-  const bool delivered =
-      client.getState() == actionlib::SimpleClientGoalState::SUCCEEDED && result && result->success;
-  std::printf("[%8.1f s] %s: %s (%.1f s of ROS time)\n", ros::Time::now().toSec(),
-              delivered ? "delivered" : "not delivered",
-              result ? result->reason.c_str() : client.getState().getText().c_str(),
-              (ros::Time::now() - start).toSec());
-  // The line scripts/coffee_run.sh looks for (roslaunch does not pass the exit status on).
-  std::printf("order_coffee: result: %s\n", delivered ? "delivered" : "not delivered");
-  std::fflush(stdout);
-  return delivered ? 0 : 1;
+  // Its last line, "order_coffee: result: delivered", is what scripts/coffee_run.sh looks for.
+  return stand_in_line_ros::FollowGoal(client, start, "order_coffee", "delivered", "not delivered");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "order_coffee");
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  int status = 1;
-  try {
-    status = Run();
-  } catch (const std::exception& e) {
-    ROS_FATAL("order_coffee: %s", e.what());
-    status = 1;
-  }
-  spinner.stop();
-  ros::shutdown();
-  return status;
+  return stand_in_line_ros::RunGoalSender(argc, argv, "order_coffee", Run);
 }

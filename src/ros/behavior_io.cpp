@@ -52,6 +52,7 @@ BehaviorIo::BehaviorIo(ros::NodeHandle nh, NodeParams* params, BehaviorIoOptions
   people_sub_ = nh.subscribe("people", 5, &BehaviorIo::OnPeople, this);
   answer_sub_ = nh.subscribe("speech/answer", 5, &BehaviorIo::OnAnswer, this);
   done_sub_ = nh.subscribe("speech/done", 10, &BehaviorIo::OnDone, this);
+  servers_sub_ = nh.subscribe("servers_free", 2, &BehaviorIo::OnServersFree, this);
   if (options_.cup_camera) {
     cup_sub_ = nh.subscribe("cup_holder/image_raw", 2, &BehaviorIo::OnCupImage, this);
   }
@@ -83,6 +84,40 @@ void BehaviorIo::OnCupImage(const sensor_msgs::Image::ConstPtr& msg) {
     ROS_ERROR_THROTTLE(5.0, "%s: cup-holder image dropped: %s", ros::this_node::getName().c_str(),
                        e.what());
   }
+}
+
+void BehaviorIo::OnServersFree(const stand_in_line::ServersFree::ConstPtr& msg) {
+  stand_in_line::ServersFree m = *msg;
+  if (!m.header.frame_id.empty() && m.header.frame_id != map_frame_) {
+    try {
+      const Pose2 f = PoseOf(tf_buffer_.lookupTransform(map_frame_, m.header.frame_id, ros::Time(0),
+                                                        ros::Duration(0.2)));
+      const double c = std::cos(f.yaw), s = std::sin(f.yaw);
+      for (stand_in_line::LineServers& line : m.lines) {
+        const double x = line.service.x, y = line.service.y;
+        line.service.x = f.x + c * x - s * y;
+        line.service.y = f.y + s * x + c * y;
+        for (geometry_msgs::Pose2D& p : line.servers) {
+          const double px = p.x, py = p.y;
+          p.x = f.x + c * px - s * py;
+          p.y = f.y + s * px + c * py;
+          p.theta = stand_in_line::navigation::Wrap(p.theta + f.yaw);
+        }
+      }
+    } catch (const tf2::TransformException& e) {
+      ROS_WARN_THROTTLE(5.0, "%s: servers_free dropped, no transform from %s to %s: %s",
+                        ros::this_node::getName().c_str(), m.header.frame_id.c_str(),
+                        map_frame_.c_str(), e.what());
+      return;
+    }
+  }
+  m.header.frame_id = map_frame_;
+  servers_free_ = std::move(m);
+}
+
+std::vector<bool> BehaviorIo::ServersFree(const stand_in_line::behavior::ServicePoint& service) {
+  if (!servers_free_) return std::vector<bool>(service.servers.size(), false);
+  return ServersFreeFor(*servers_free_, service);
 }
 
 bool BehaviorIo::SpeechDone() const { return speech_pending_ == 0; }
@@ -186,7 +221,7 @@ void BehaviorIo::PublishLine(const std::vector<DetectedPerson>& people,
                              const stand_in_line::behavior::ServicePoint& service,
                              const std::string& state,
                              const stand_in_line::social::LineModel& model, const Pose2& robot,
-                             int robot_place, const ros::Time& stamp) {
+                             int robot_place, std::optional<int> server, const ros::Time& stamp) {
   std_msgs::Header header;
   header.stamp = stamp;
   header.frame_id = map_frame_;
@@ -194,7 +229,10 @@ void BehaviorIo::PublishLine(const std::vector<DetectedPerson>& people,
   query.service = service.point;
   query.direction = service.direction;
   const stand_in_line::social::LineResult result = model.Find(people, query);
-  line_pub_.publish(ToRos(people, query, result, header, robot_place, state, PersonErrorModel{}));
+  stand_in_line::LineState line =
+      ToRos(people, query, result, header, robot_place, state, PersonErrorModel{});
+  line.robot_server = server.value_or(-1);
+  line_pub_.publish(line);
 
   visualization_msgs::MarkerArray array;
   Marker clear;

@@ -108,6 +108,7 @@ void CoffeeTaskNode::OnGoal(Server::GoalHandle goal) {
     order.item = g.order.empty() ? "coffee" : g.order;
     stand_in_line::behavior::StandInLine line(config_.line, *model_, task_);
     coffee_.emplace(config_.coffee, std::move(line));
+    service_ = 0;
   } catch (const tf2::TransformException& e) {
     reject("no transform from '" + frame + "' to '" + io_->map_frame() + "': " + e.what());
     return;
@@ -220,6 +221,8 @@ void CoffeeTaskNode::OnTimer(const ros::TimerEvent& /*event*/) {
     in.sensing.people.clear();
     in.sensing.fresh_detection = false;
   }
+  // A line that feeds several servers: which of the chosen line's are free (servers_free).
+  in.sensing.servers_free = io_->ServersFree(task_.services.at(service_));
   if (order_) in.order = std::exchange(order_, std::nullopt);
   in.speech_done = io_->SpeechDone();
   std::optional<cv::Mat> cup = io_->TakeCupImage();
@@ -266,9 +269,11 @@ void CoffeeTaskNode::OnTimer(const ros::TimerEvent& /*event*/) {
              out.state == CoffeeState::kThank) {
     place = 0;  // at the head, being served
   }
-  const size_t service = out.line ? static_cast<size_t>(out.line->service) : 0;
-  io_->PublishLine(coffee_->line().line(), task_.services.at(service), state, *model_,
-                   in.sensing.robot, place, now);
+  if (out.line) service_ = static_cast<size_t>(out.line->service);
+  const std::optional<int> server =
+      out.line && out.state == CoffeeState::kStandInLine ? out.line->server : std::nullopt;
+  io_->PublishLine(coffee_->line().line(), task_.services.at(service_), state, *model_,
+                   in.sensing.robot, place, server, now);
   if (state != last_state_) {
     stand_in_line::BuyCoffeeFeedback feedback;
     feedback.step = static_cast<uint8_t>(CoffeeStep(out.state, line_state));

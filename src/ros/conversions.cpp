@@ -128,7 +128,36 @@ stand_in_line::LineState ToRos(const std::vector<DetectedPerson>& people,
   msg.join.theta = result.join.yaw;
   msg.robot_place = robot_place;
   msg.robot_state = robot_state;
+  msg.robot_server = -1;  // none (0 would name the first server); PublishLine sets it
   return msg;
+}
+
+std::vector<bool> ServersFreeFor(const stand_in_line::ServersFree& msg,
+                                 const stand_in_line::behavior::ServicePoint& service,
+                                 double tolerance_m) {
+  std::vector<bool> result(service.servers.size(), false);
+  const stand_in_line::LineServers* line = nullptr;
+  double best = tolerance_m;
+  for (const stand_in_line::LineServers& l : msg.lines) {
+    const double d = std::hypot(l.service.x - service.point.x(), l.service.y - service.point.y());
+    if (d <= best) {
+      best = d;
+      line = &l;
+    }
+  }
+  if (line == nullptr) return result;
+  for (size_t i = 0; i < service.servers.size(); ++i) {
+    double nearest = tolerance_m;
+    for (size_t j = 0; j < line->servers.size() && j < line->free.size(); ++j) {
+      const double d = std::hypot(line->servers[j].x - service.servers[i].x,
+                                  line->servers[j].y - service.servers[i].y);
+      if (d <= nearest) {
+        nearest = d;
+        result[i] = line->free[j];
+      }
+    }
+  }
+  return result;
 }
 
 cv::Mat GreyFromRos(const sensor_msgs::Image& image) {

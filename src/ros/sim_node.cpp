@@ -91,6 +91,27 @@ visualization_msgs::MarkerArray SimPeopleMarkers(const Simulation& sim, const ro
   return array;
 }
 
+stand_in_line::ServersFree SimServersFree(const Simulation& sim, const ros::Time& stamp) {
+  stand_in_line::ServersFree msg;
+  msg.header = Header(stamp, "map");
+  const auto& points = sim.scenario().service_points;
+  for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+    if (points[i].feeds.empty()) continue;
+    stand_in_line::LineServers line;
+    line.service = ToPoint(points[i].pose.x, points[i].pose.y, 0.0);
+    for (const int server : sim.scenario().Servers(i)) {
+      geometry_msgs::Pose2D p;
+      p.x = points[server].pose.x;
+      p.y = points[server].pose.y;
+      p.theta = points[server].pose.yaw;
+      line.servers.push_back(p);
+    }
+    for (const bool f : sim.ServersFree(i)) line.free.push_back(f);
+    msg.lines.push_back(std::move(line));
+  }
+  return msg;
+}
+
 SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   NodeParams params(private_nh);
   const std::string scenario_path = params.Require<std::string>("scenario");
@@ -105,15 +126,6 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   }
   if (config_path.empty()) config_path = (fs::path(root) / "config/sim.yaml").string();
   const stand_in_line::sim::Scenario scenario = stand_in_line::sim::Scenario::Load(scenario_path);
-  for (const auto& sp : scenario.service_points) {
-    // The ROS nodes do not yet carry which servers are free (the behaviour's servers_free) nor
-    // tell the sim that the robot went to one: such a run would wait at the post for ever.
-    if (!sp.feeds.empty()) {
-      throw OptionError(scenario_path + ": service point '" + sp.name +
-                        "' feeds several servers, which only the headless trials (sil trials) "
-                        "simulate so far");
-    }
-  }
   int seed = params.Get<int>("seed", -1);
   if (seed < 0) seed = static_cast<int>(scenario.seed);
   realtime_factor_ = params.Get<double>("realtime_factor", 1.0);
@@ -175,6 +187,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   answer_pub_ = nh.advertise<std_msgs::String>("speech/answer", 10);
   cup_pub_ = nh.advertise<std_msgs::Bool>("sim/cup_in_holder", 1, true);
   people_pub_ = nh.advertise<visualization_msgs::MarkerArray>("sim/people", 2);
+  servers_pub_ = nh.advertise<stand_in_line::ServersFree>("servers_free", 2, true);
   std_msgs::Bool cup;
   cup.data = false;
   cup_pub_.publish(cup);
@@ -226,6 +239,7 @@ void SimNode::OnEnable(const std_msgs::Bool& enable) { stereo_enabled_ = enable.
 void SimNode::OnLineState(const stand_in_line::LineState& state) {
   std::lock_guard<std::mutex> lock(mutex_);
   const int place = std::max(-1, static_cast<int>(state.robot_place));
+  inbox_.line_server = std::max(-1, static_cast<int>(state.robot_server));
   if (inbox_.line_place && *inbox_.line_place == place) return;
   inbox_.line_place = place;
   inbox_.line_state_new = true;
@@ -252,17 +266,40 @@ void SimNode::ApplyInbox() {
     if (*in.line_place < 0) {
       sim_->SetRobotInLine(std::nullopt, 0);
     } else if (!sim_->RobotLine()) {
-      // The line the robot stands in: the service point nearest to it.
+      // The line the robot stands in: the line (not a server a line feeds) whose point of
+      // service is nearest to it.
       const stand_in_line::sim::RobotPose p = sim_->TruePose();
       const auto& points = sim_->scenario().service_points;
-      int best = 0;
-      for (int i = 1; i < static_cast<int>(points.size()); ++i) {
-        if (std::hypot(points[i].pose.x - p.x, points[i].pose.y - p.y) <
-            std::hypot(points[best].pose.x - p.x, points[best].pose.y - p.y)) {
+      std::optional<int> best;
+      double best_d = 0;
+      for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+        const double d = std::hypot(points[i].pose.x - p.x, points[i].pose.y - p.y);
+        if (sim_->IsLine(i) && (!best || d < best_d)) {
           best = i;
+          best_d = d;
         }
       }
-      sim_->SetRobotInLine(best, *in.line_place);
+      if (best) sim_->SetRobotInLine(*best, *in.line_place);
+    }
+  }
+  if (in.line_server >= 0 && sim_->RobotLine() && !sim_->RobotServer()) {
+    // As the trials' judge (sim::Trial::GoToServer), but the sim cannot fail the run: a request
+    // it cannot carry out is logged, and the robot stays in its line.
+    const auto& line = sim_->scenario().service_points.at(static_cast<size_t>(*sim_->RobotLine()));
+    const int server = in.line_server;
+    if (server >= static_cast<int>(line.feeds.size())) {
+      ROS_ERROR_THROTTLE(5.0, "sim: line %s has no server %d (it feeds %zu)", line.name.c_str(),
+                         server, line.feeds.size());
+    } else if (sim_->RobotPlace() > 0) {
+      ROS_WARN_THROTTLE(5.0, "sim: the robot goes to server %s with %d people still ahead",
+                        line.feeds[server].c_str(), sim_->RobotPlace());
+    } else if (!sim_->ServersFree(*sim_->RobotLine())[server]) {
+      ROS_WARN_THROTTLE(5.0, "sim: the robot goes to server %s while someone else is there",
+                        line.feeds[server].c_str());
+    } else {
+      ROS_INFO("sim: the robot leaves the head of line %s for server %s", line.name.c_str(),
+               line.feeds[server].c_str());
+      sim_->SetRobotAtServer(server);
     }
   }
 }
@@ -381,6 +418,13 @@ void SimNode::PublishStep() {
   if (sim_->Time() + 1e-9 >= next_people_) {
     next_people_ = sim_->Time() + people_period_s_;
     if (people_pub_.getNumSubscribers() > 0) people_pub_.publish(SimPeopleMarkers(*sim_, stamp));
+    servers_published_.reset();  // and again with the people (latched, but a heartbeat)
+  }
+  stand_in_line::ServersFree servers = SimServersFree(*sim_, stamp);
+  if (!servers.lines.empty() &&
+      (!servers_published_ || servers_published_->lines != servers.lines)) {
+    servers_pub_.publish(servers);
+    servers_published_ = std::move(servers);
   }
 }
 

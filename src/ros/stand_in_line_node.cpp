@@ -1,7 +1,11 @@
 #include "stand_in_line/ros/stand_in_line_node.h"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include <geometry_msgs/PointStamped.h>
 #include <tf2/utils.h>
@@ -11,6 +15,28 @@ namespace stand_in_line_ros {
 
 using stand_in_line::behavior::LineState;
 using stand_in_line::behavior::StandInLine;
+
+stand_in_line::StandInLineGoal LineGoalOf(const stand_in_line::sim::Scenario& scenario, int line,
+                                          const std::string& frame) {
+  const std::vector<int> lines = scenario.Lines();
+  if (std::find(lines.begin(), lines.end(), line) == lines.end()) {
+    throw std::out_of_range("service point " + std::to_string(line) + " is not a line");
+  }
+  const stand_in_line::sim::ServicePointSpec& sp = scenario.service_points[line];
+  stand_in_line::StandInLineGoal goal;
+  goal.service.header.frame_id = frame;
+  goal.service.point.x = sp.pose.x;
+  goal.service.point.y = sp.pose.y;
+  goal.line_direction = sp.line_direction;
+  for (const int server : scenario.Servers(line)) {
+    geometry_msgs::Pose2D p;
+    p.x = scenario.service_points[server].pose.x;
+    p.y = scenario.service_points[server].pose.y;
+    p.theta = scenario.service_points[server].pose.yaw;
+    goal.servers.push_back(p);
+  }
+  return goal;
+}
 
 stand_in_line::sim::TrialConfig LoadBehaviorConfig(NodeParams* params) {
   std::string root = params->Get<std::string>("package_root", "");
@@ -83,6 +109,19 @@ void StandInLineNode::OnGoal(Server::GoalHandle goal) {
     sp.side = stand_in_line::social::SideOfLine(
         sp.point, sp.direction,
         Eigen::Vector2d(r.transform.translation.x, r.transform.translation.y));
+    // A line that feeds several servers: where each serves, in the map frame.
+    const double c = std::cos(tf2::getYaw(t.transform.rotation));
+    const double s = std::sin(tf2::getYaw(t.transform.rotation));
+    for (const geometry_msgs::Pose2D& server : g.servers) {
+      if (!std::isfinite(server.x) || !std::isfinite(server.y) || !std::isfinite(server.theta)) {
+        reject("servers must be finite");
+        return;
+      }
+      sp.servers.push_back(
+          {t.transform.translation.x + c * server.x - s * server.y,
+           t.transform.translation.y + s * server.x + c * server.y,
+           stand_in_line::navigation::Wrap(server.theta + tf2::getYaw(t.transform.rotation))});
+    }
     task.services.push_back(sp);
     line_.emplace(config_.line, *model_, task);
   } catch (const tf2::TransformException& e) {
@@ -98,13 +137,16 @@ void StandInLineNode::OnGoal(Server::GoalHandle goal) {
     active_->setCanceled(preempted, preempted.reason);
   }
   task_ = task;
+  service_ = 0;
   goal.setAccepted();
   active_ = goal;
   last_state_.clear();
   last_place_ = -2;
-  ROS_INFO("stand_in_line: goal accepted: service (%.2f, %.2f) in %s, line direction %.2f rad",
-           task.services[0].point.x(), task.services[0].point.y(), io_->map_frame().c_str(),
-           task.services[0].direction);
+  ROS_INFO(
+      "stand_in_line: goal accepted: service (%.2f, %.2f) in %s, line direction %.2f rad, "
+      "%zu servers",
+      task.services[0].point.x(), task.services[0].point.y(), io_->map_frame().c_str(),
+      task.services[0].direction, task.services[0].servers.size());
 }
 
 void StandInLineNode::OnCancel(Server::GoalHandle goal) {
@@ -148,6 +190,8 @@ void StandInLineNode::OnTimer(const ros::TimerEvent& /*event*/) {
     return;
   }
   io_->SetPhase(true, true);
+  // A line that feeds several servers: which of them are free (servers_free).
+  in.servers_free = io_->ServersFree(task_.services.at(service_));
   stand_in_line::behavior::StandInLineOutput out;
   try {
     out = line_->Step(in);
@@ -158,8 +202,9 @@ void StandInLineNode::OnTimer(const ros::TimerEvent& /*event*/) {
   io_->Act(out.goal, out.velocity, out.pan_tilt, out.speech, in.robot);
   const int place =
       stand_in_line::behavior::InLineState(out.state) ? static_cast<int>(line_->line().size()) : -1;
-  io_->PublishLine(line_->line(), task_.services.at(static_cast<size_t>(out.service)),
-                   out.state_name, *model_, in.robot, place, ros::Time::now());
+  service_ = static_cast<size_t>(out.service);
+  io_->PublishLine(line_->line(), task_.services.at(service_), out.state_name, *model_, in.robot,
+                   place, out.server, ros::Time::now());
   if (out.state_name != last_state_ || place != last_place_) {
     stand_in_line::StandInLineFeedback feedback;
     feedback.state = out.state_name;

@@ -18,6 +18,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include "rostest_util.h"
 #include "stand_in_line/BuyCoffeeAction.h"
 #include "stand_in_line/sim/scenario.h"
 
@@ -79,11 +80,9 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
                            std::to_string(f->step) + " " + f->state + ": " + f->detail + "\n";
                   });
   const ros::WallTime start = ros::WallTime::now();
-  while (ros::ok() && !client.getState().isDone() &&
-         ros::WallTime::now() - start < ros::WallDuration(wall_limit)) {
-    ros::WallDuration(0.2).sleep();
-  }
-  ASSERT_TRUE(client.getState().isDone()) << "not done after " << wall_limit << " s wall\n" << log;
+  ASSERT_TRUE(stand_in_line_ros::testing::WaitUntilDone(client, wall_limit))
+      << "not done after " << wall_limit << " s wall\n"
+      << log;
   const auto result = client.getResult();
   ASSERT_TRUE(result);
   EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)

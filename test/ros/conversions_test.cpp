@@ -4,6 +4,7 @@
 #include "stand_in_line/ros/conversions.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -136,6 +137,7 @@ TEST(LineStateConversion, PeopleInLineOrderFromTheHead) {
   EXPECT_DOUBLE_EQ(msg.direction, 0.1);
   EXPECT_EQ(msg.robot_place, -1);
   EXPECT_EQ(msg.robot_state, "look");
+  EXPECT_EQ(msg.robot_server, -1);  // no server (0 would be the first)
   // Nobody in line.
   result.line.clear();
   result.end.reset();
@@ -143,6 +145,54 @@ TEST(LineStateConversion, PeopleInLineOrderFromTheHead) {
   // An index outside the people is refused.
   result.line = {5};
   EXPECT_THROW(ToRos(people, query, result, h, -1, "look", Model()), std::out_of_range);
+}
+
+stand_in_line::LineServers Line(double x, double y, std::vector<std::array<double, 2>> servers,
+                                std::vector<bool> free) {
+  stand_in_line::LineServers l;
+  l.service.x = x;
+  l.service.y = y;
+  for (const auto& s : servers) {
+    geometry_msgs::Pose2D p;
+    p.x = s[0];
+    p.y = s[1];
+    l.servers.push_back(p);
+  }
+  for (const bool f : free) l.free.push_back(f);
+  return l;
+}
+
+TEST(ServersFreeConversion, EachServerOfTheNearestLineByItsNearestPose) {
+  stand_in_line::ServersFree msg;
+  // Two lines; the robot's is at (10, 0), its tills listed in the other order than the goal's.
+  msg.lines.push_back(Line(0.0, 0.0, {{1.0, 1.0}}, {true}));
+  msg.lines.push_back(Line(10.2, 0.1, {{12.0, -1.0}, {12.0, 1.0}}, {false, true}));
+  stand_in_line::behavior::ServicePoint sp;
+  sp.point = Eigen::Vector2d(10.0, 0.0);
+  sp.servers = {{12.1, 1.0, 0.0}, {11.9, -1.1, 0.0}};
+  EXPECT_EQ(ServersFreeFor(msg, sp), (std::vector<bool>{true, false}));
+  msg.lines[1].free = {true, false};
+  EXPECT_EQ(ServersFreeFor(msg, sp), (std::vector<bool>{false, true}));
+}
+
+TEST(ServersFreeConversion, WhatTheMessageDoesNotShowIsNotFree) {
+  stand_in_line::ServersFree msg;
+  msg.lines.push_back(Line(10.0, 0.0, {{12.0, 1.0}}, {true}));
+  stand_in_line::behavior::ServicePoint sp;
+  sp.point = Eigen::Vector2d(10.0, 0.0);
+  // The second till is not in the message (nothing within 0.5 m of it): not free.
+  sp.servers = {{12.0, 1.0, 0.0}, {12.0, -1.0, 0.0}};
+  EXPECT_EQ(ServersFreeFor(msg, sp), (std::vector<bool>{true, false}));
+  // No line within 0.5 m of the service point: none free.
+  sp.point = Eigen::Vector2d(10.6, 0.0);
+  EXPECT_EQ(ServersFreeFor(msg, sp), (std::vector<bool>{false, false}));
+  // A free list shorter than the poses (a malformed message) is not read past its end.
+  sp.point = Eigen::Vector2d(10.0, 0.0);
+  msg.lines[0].free.clear();
+  EXPECT_EQ(ServersFreeFor(msg, sp), (std::vector<bool>{false, false}));
+  // No servers asked for: nothing to say.
+  sp.servers.clear();
+  EXPECT_TRUE(ServersFreeFor(msg, sp).empty());
 }
 
 TEST(ImageConversion, MonoRoundTripAndColourToGrey) {

@@ -22,6 +22,17 @@ inline bool SpinUntil(const std::function<bool()>& done, double timeout) {
   return done();
 }
 
+// Sleeps until the goal `client` sent is done or `timeout` [s] of wall time passes; returns
+// whether it is done. For tests whose callbacks run on an AsyncSpinner (no spinOnce here).
+template <typename Client>
+bool WaitUntilDone(Client& client, double timeout) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+  while (ros::ok() && !client.getState().isDone() && ros::WallTime::now() < end) {
+    ros::WallDuration(0.2).sleep();
+  }
+  return client.getState().isDone();
+}
+
 // True when `node` (e.g. "/stereo_vision") is registered with the master.
 inline bool NodeAlive(const std::string& node) {
   std::vector<std::string> nodes;

@@ -28,6 +28,8 @@
 #include <std_msgs/String.h>
 
 #include "rostest_util.h"
+#include "stand_in_line/LineState.h"
+#include "stand_in_line/ServersFree.h"
 
 namespace stand_in_line_ros {
 namespace {
@@ -214,6 +216,35 @@ TEST_F(SimTest, ThePersonAskedAnswers) {
   // 5 words (2 s) + 1.5 s of sim time at 2x real time: ~2 s of wall time.
   ASSERT_TRUE(SpinUntil([&] { return answer.has_value(); }, 15.0)) << "no answer";
   EXPECT_EQ(*answer, "yes");
+}
+
+// A line that feeds two tills (a third sim, in namespace feeds): servers_free names its post and
+// both tills; a line_state that puts the robot in that line with people ahead of it and asks
+// for a till is refused with a warning, and the till stays as it was.
+TEST_F(SimTest, ServersFreeAndNoTillWithPeopleAhead) {
+  std::optional<stand_in_line::ServersFree> free;
+  auto free_sub = nh_.subscribe<stand_in_line::ServersFree>(
+      "/feeds/servers_free", 5, [&](const stand_in_line::ServersFreeConstPtr& m) { free = *m; });
+  auto line_pub = nh_.advertise<stand_in_line::LineState>("/feeds/line_state", 1);
+  ASSERT_TRUE(SpinUntil([&] { return free.has_value() && line_pub.getNumSubscribers() > 0; }, 30.0))
+      << "no servers_free from /feeds/sim";
+  EXPECT_EQ(free->header.frame_id, "map");
+  ASSERT_EQ(free->lines.size(), 1U);
+  EXPECT_DOUBLE_EQ(free->lines[0].service.x, 33.4);  // feeds.yaml's post
+  ASSERT_EQ(free->lines[0].servers.size(), 2U);
+  EXPECT_DOUBLE_EQ(free->lines[0].servers[1].y, 2.5);  // kiosk2
+  ASSERT_EQ(free->lines[0].free.size(), 2U);
+  stand_in_line::LineState state;
+  state.robot_place = 3;
+  state.robot_server = 1;
+  line_pub.publish(state);
+  ASSERT_TRUE(SpinUntil(
+      [&] {
+        return log_.Count("/feeds/sim_feeds", rosgraph_msgs::Log::WARN, "people still ahead") > 0;
+      },
+      15.0))
+      << "no warning for a till asked for with people ahead";
+  EXPECT_EQ(log_.Count("/feeds/sim_feeds", rosgraph_msgs::Log::INFO, "leaves the head"), 0);
 }
 
 // The same binary with a scenario that has a misspelled key exits non-zero after one FATAL line

@@ -5,7 +5,10 @@
 //   - invalid goals (a NaN, an unknown frame) are rejected with a reason, the node stays up;
 //   - a goal at a line with nobody in it ends at the head: the robot drives to the point of
 //     service and the action succeeds, with feedback, line_state, hold_localization and
-//     stereo/enable on the way.
+//     stereo/enable on the way;
+//   - a goal at a line that feeds two tills (servers): at the head the robot waits at the post
+//     while servers_free shows both busy, and goes to the one that frees (robot_server in
+//     line_state).
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +16,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include <actionlib/client/simple_action_client.h>
@@ -27,6 +32,7 @@
 #include "rostest_util.h"
 #include "stand_in_line/LineState.h"
 #include "stand_in_line/PersonArray.h"
+#include "stand_in_line/ServersFree.h"
 #include "stand_in_line/StandInLineAction.h"
 #include "stand_in_line/ros/node.h"
 
@@ -41,6 +47,7 @@ class ScriptedWorld {
   explicit ScriptedWorld(ros::NodeHandle& nh)
       : cmd_sub_(nh.subscribe("cmd_vel", 10, &ScriptedWorld::OnCmd, this)),
         people_pub_(nh.advertise<stand_in_line::PersonArray>("people", 5)),
+        servers_pub_(nh.advertise<stand_in_line::ServersFree>("servers_free", 5)),
         line_sub_(nh.subscribe("line_state", 10, &ScriptedWorld::OnLine, this)),
         hold_sub_(nh.subscribe<std_msgs::Bool>(
             "navigation/hold_localization", 5,
@@ -52,6 +59,16 @@ class ScriptedWorld {
 
   double x = 0, y = 0, yaw = 0;
   bool hold_seen = false, enable_seen = false;
+  // servers_free, published every tick once set; the robot_server of the last line_state. The
+  // callbacks run on the test's AsyncSpinner, hence the lock.
+  void SetServers(const stand_in_line::ServersFree& servers) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    servers_ = servers;
+  }
+  int RobotServer() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return robot_server_;
+  }
   int line_states = 0;
   bool moved = false;
 
@@ -63,6 +80,8 @@ class ScriptedWorld {
   }
   void OnLine(const stand_in_line::LineState& s) {
     if (s.header.frame_id == "map") ++line_states;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    robot_server_ = s.robot_server;
   }
   void OnTimer(const ros::WallTimerEvent& /*event*/) {
     constexpr double kDt = 0.05;
@@ -80,6 +99,13 @@ class ScriptedWorld {
     t.transform.rotation.z = std::sin(yaw / 2);
     t.transform.rotation.w = std::cos(yaw / 2);
     tf_.sendTransform(t);
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (servers_) {
+        servers_->header.stamp = t.header.stamp;
+        servers_pub_.publish(*servers_);
+      }
+    }
     if (++ticks_ % 16 == 0) {  // a detection every 0.8 s: nobody there
       stand_in_line::PersonArray people;
       people.header.stamp = t.header.stamp;
@@ -88,13 +114,46 @@ class ScriptedWorld {
     }
   }
 
+  std::mutex mutex_;  // guards servers_ and robot_server_
+  std::optional<stand_in_line::ServersFree> servers_;
+  int robot_server_ = -1;
   double v_ = 0, w_ = 0;
   int ticks_ = 0;
   tf2_ros::TransformBroadcaster tf_;
   ros::Subscriber cmd_sub_;
-  ros::Publisher people_pub_;
+  ros::Publisher people_pub_, servers_pub_;
   ros::Subscriber line_sub_, hold_sub_, enable_sub_;
   ros::WallTimer timer_;
+};
+
+// The feedback of a goal, as it comes on the client's spin thread. Shared with the callback, so
+// that a feedback arriving after the test body returned (the last one can follow the result)
+// writes into a live record, not into the test's destroyed locals.
+class FeedbackRecord {
+ public:
+  Client::SimpleFeedbackCallback Callback() {
+    return [self = state_](const stand_in_line::StandInLineFeedbackConstPtr& f) {
+      const std::lock_guard<std::mutex> lock(self->mutex);
+      ++self->count;
+      self->last = f->state;
+    };
+  }
+  int Count() const {
+    const std::lock_guard<std::mutex> lock(state_->mutex);
+    return state_->count;
+  }
+  std::string Last() const {
+    const std::lock_guard<std::mutex> lock(state_->mutex);
+    return state_->last;
+  }
+
+ private:
+  struct State {
+    std::mutex mutex;
+    int count = 0;
+    std::string last;
+  };
+  std::shared_ptr<State> state_ = std::make_shared<State>();
 };
 
 stand_in_line::StandInLineGoal Goal(double x, double y, double direction,
@@ -165,21 +224,26 @@ TEST_F(StandInLineNodeTest, InvalidGoalsAreRejectedWithAReasonAndTheNodeStaysUp)
   ASSERT_TRUE(client_.getResult());
   EXPECT_NE(client_.getResult()->reason.find("nowhere"), std::string::npos)
       << client_.getResult()->reason;
+
+  stand_in_line::StandInLineGoal nan_server = Goal(2.0, 0.0, 0.0);
+  nan_server.servers.resize(1);
+  nan_server.servers[0].x = std::numeric_limits<double>::infinity();
+  client_.sendGoal(nan_server);
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(10.0)));
+  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::REJECTED);
+  ASSERT_TRUE(client_.getResult());
+  EXPECT_NE(client_.getResult()->reason.find("servers must be finite"), std::string::npos)
+      << client_.getResult()->reason;
   EXPECT_TRUE(testing::NodeAlive("/stand_in_line"));
   EXPECT_FALSE(world_.moved);
 }
 
 TEST_F(StandInLineNodeTest, NobodyInLineTakesTheHeadAndSucceeds) {
-  int feedbacks = 0;
-  std::string last_state;
+  FeedbackRecord feedback;
   // The point of service 2 m ahead, the line extending to the north (the robot views it from
   // the west, 1.5 m away).
   client_.sendGoal(Goal(2.0, 0.0, M_PI / 2), Client::SimpleDoneCallback(),
-                   Client::SimpleActiveCallback(),
-                   [&](const stand_in_line::StandInLineFeedbackConstPtr& f) {
-                     ++feedbacks;
-                     last_state = f->state;
-                   });
+                   Client::SimpleActiveCallback(), feedback.Callback());
   ASSERT_TRUE(client_.waitForResult(ros::Duration(150.0)));
   ASSERT_EQ(client_.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)
       << client_.getState().getText();
@@ -189,10 +253,52 @@ TEST_F(StandInLineNodeTest, NobodyInLineTakesTheHeadAndSucceeds) {
       << client_.getResult()->reason;
   // At the point of service (within the behaviour's head tolerance).
   EXPECT_LT(std::hypot(world_.x - 2.0, world_.y), 0.3) << world_.x << ", " << world_.y;
-  EXPECT_GE(feedbacks, 3);  // approach, look, take the head, ...
+  EXPECT_GE(feedback.Count(), 3);  // approach, look, take the head, ...
   EXPECT_GT(world_.line_states, 0);
   EXPECT_TRUE(world_.hold_seen);
   EXPECT_TRUE(world_.enable_seen);
+}
+
+TEST_F(StandInLineNodeTest, AtTheHeadOfALineThatFeedsTwoTillsItWaitsThenGoesToTheFreeOne) {
+  // The post 2 m ahead, the line extending west (away from the tills); two tills 1.5 m beyond the
+  // post, 1 m to either side. Both are busy until the robot waits at the post.
+  stand_in_line::StandInLineGoal goal = Goal(2.0, 0.0, M_PI);
+  for (const double side : {1.0, -1.0}) {
+    geometry_msgs::Pose2D p;
+    p.x = 3.5;
+    p.y = side;
+    goal.servers.push_back(p);
+  }
+  stand_in_line::ServersFree busy;
+  busy.header.frame_id = "map";
+  busy.lines.resize(1);
+  busy.lines[0].service.x = 2.0;
+  busy.lines[0].servers = goal.servers;
+  busy.lines[0].free = {false, false};
+  world_.SetServers(busy);
+  FeedbackRecord feedback;
+  client_.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                   feedback.Callback());
+  // At the head it waits for a till (and stays at the post) while both are busy.
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(150.0);
+  while (ros::ok() && feedback.Last() != "wait_for_server" && ros::WallTime::now() < end) {
+    ros::WallDuration(0.05).sleep();
+  }
+  ASSERT_EQ(feedback.Last(), "wait_for_server");
+  ros::WallDuration(2.0).sleep();
+  EXPECT_EQ(feedback.Last(), "wait_for_server");
+  EXPECT_FALSE(client_.getState().isDone());
+  EXPECT_EQ(world_.RobotServer(), -1);
+  EXPECT_LT(std::hypot(world_.x - 2.0, world_.y), 0.4) << world_.x << ", " << world_.y;
+  // The second till frees: the robot goes there, says so in line_state, and is done there.
+  stand_in_line::ServersFree one_free = busy;
+  one_free.lines[0].free = {false, true};
+  world_.SetServers(one_free);
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(120.0)));
+  ASSERT_EQ(client_.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client_.getState().getText();
+  EXPECT_EQ(world_.RobotServer(), 1);
+  EXPECT_LT(std::hypot(world_.x - 3.5, world_.y + 1.0), 0.6) << world_.x << ", " << world_.y;
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 //                 reading as base_control's and navigation's), i = 0 .. ~sonar_count-1
 //   speech/answer std_msgs/String            answers to "are you in line?" ("yes..." / "no...")
 //   speech/done   std_msgs/String            an utterance has been spoken
+//   servers_free  stand_in_line/ServersFree  which servers of a line that feeds several are free
+//                 (the sim publishes its ground truth; see ServersFree below)
 //   cup_holder/image_raw  sensor_msgs/Image  (only when constructed with the cup camera)
 // Publishes:
 //   cmd_vel                    geometry_msgs/Twist    the behaviour's velocity, or its motion goal
@@ -43,6 +45,7 @@
 #include <opencv2/core.hpp>
 
 #include "stand_in_line/PersonArray.h"
+#include "stand_in_line/ServersFree.h"
 #include "stand_in_line/behavior/stand_in_line.h"
 #include "stand_in_line/navigation/go_to_goal.h"
 #include "stand_in_line/ros/node.h"
@@ -65,6 +68,10 @@ class BehaviorIo {
   // people of a detection that arrived since the last call (fresh_detection), the range
   // readings, an answer that arrived. False (and `why` set) when the robot's pose is unknown.
   bool Sense(const ros::Time& now, stand_in_line::behavior::StandInLineInput* in, std::string* why);
+  // Which of `service`'s servers (a line that feeds several) are free, by the last servers_free
+  // (brought to ~map_frame by tf): ServersFreeFor (conversions.h). None is free until a message
+  // came, so the robot at the head of such a line waits at the post.
+  std::vector<bool> ServersFree(const stand_in_line::behavior::ServicePoint& service);
   // True when every utterance sent has been reported spoken.
   bool SpeechDone() const;
   // The latest cup-holder image (grey), when one arrived since the last call.
@@ -82,12 +89,13 @@ class BehaviorIo {
   // navigation/hold_localization and stereo/enable (published when they change).
   void SetPhase(bool at_line, bool perceive);
   // line_state and line_markers from the behaviour's line (`people` ahead of the robot, from
-  // the head, map frame) at `service`; robot_place: people ahead, -1 = not in line.
+  // the head, map frame) at `service`; robot_place: people ahead, -1 = not in line; `server`:
+  // the server of a line that feeds several that the robot goes to (robot_server, -1 = none).
   void PublishLine(const std::vector<stand_in_line::perception::DetectedPerson>& people,
                    const stand_in_line::behavior::ServicePoint& service, const std::string& state,
                    const stand_in_line::social::LineModel& model,
                    const stand_in_line::social::Pose2& robot, int robot_place,
-                   const ros::Time& stamp);
+                   std::optional<int> server, const ros::Time& stamp);
 
   tf2_ros::Buffer& tf() { return tf_buffer_; }
   const std::string& map_frame() const { return map_frame_; }
@@ -98,6 +106,7 @@ class BehaviorIo {
   void OnAnswer(const std_msgs::String& msg);
   void OnDone(const std_msgs::String& msg);
   void OnCupImage(const sensor_msgs::Image::ConstPtr& msg);
+  void OnServersFree(const stand_in_line::ServersFree::ConstPtr& msg);
 
   BehaviorIoOptions options_;
   std::string map_frame_;
@@ -112,10 +121,11 @@ class BehaviorIo {
   stand_in_line::behavior::Answer answer_ = stand_in_line::behavior::Answer::kNone;
   int speech_pending_ = 0;
   std::optional<cv::Mat> cup_image_;
+  std::optional<stand_in_line::ServersFree> servers_free_;  // the last one, in ~map_frame
   std::optional<bool> at_line_, perceive_;
 
   ros::Publisher cmd_pub_, pan_tilt_pub_, say_pub_, line_pub_, markers_pub_, hold_pub_, enable_pub_;
-  ros::Subscriber people_sub_, answer_sub_, done_sub_, cup_sub_;
+  ros::Subscriber people_sub_, answer_sub_, done_sub_, cup_sub_, servers_sub_;
 };
 
 }  // namespace stand_in_line_ros

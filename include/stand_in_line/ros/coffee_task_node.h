@@ -73,6 +73,7 @@ class CoffeeTaskNode {
 
   stand_in_line::sim::TrialConfig config_;
   stand_in_line::behavior::StandInLineTask task_;
+  size_t service_ = 0;  // the chosen point of service (the behaviour's last output)
   std::optional<stand_in_line::social::LineModel> model_;
   std::unique_ptr<BehaviorIo> io_;
   std::optional<stand_in_line::behavior::CoffeeTask> coffee_;

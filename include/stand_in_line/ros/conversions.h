@@ -20,6 +20,8 @@
 
 #include "stand_in_line/LineState.h"
 #include "stand_in_line/PersonArray.h"
+#include "stand_in_line/ServersFree.h"
+#include "stand_in_line/behavior/stand_in_line.h"
 #include "stand_in_line/navigation/geometry.h"
 #include "stand_in_line/navigation/occupancy_map.h"
 #include "stand_in_line/perception/camera.h"
@@ -79,6 +81,15 @@ stand_in_line::LineState ToRos(const std::vector<stand_in_line::perception::Dete
                                const stand_in_line::social::LineResult& result,
                                const std_msgs::Header& header, int robot_place,
                                const std::string& robot_state, const PersonErrorModel& model);
+
+// Which of `service`'s servers are free by `msg` (both in one frame): the line whose point of
+// service lies within `tolerance_m` of service.point, and for each of service.servers the
+// nearest of that line's servers within `tolerance_m`. A server not found (no such line in the
+// message, no server near it) is not free: the robot then waits at the post, as for a busy one.
+// Returns one flag per service.servers.
+std::vector<bool> ServersFreeFor(const stand_in_line::ServersFree& msg,
+                                 const stand_in_line::behavior::ServicePoint& service,
+                                 double tolerance_m = 0.5);
 
 // A sensor_msgs/Image as the 8-bit grey image the detector takes. Accepts mono8, mono16 (scaled
 // by 1/256), rgb8, bgr8, rgba8, bgra8; any other encoding, or a size that does not match

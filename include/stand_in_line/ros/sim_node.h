@@ -31,6 +31,10 @@
 //                             subscribes
 //   speech/answer             std_msgs/String       "yes" or "no": the answer of the person asked
 //                                                   "... in line?" (once, when they answer)
+//   servers_free              stand_in_line/ServersFree  latched, frame map: per line that feeds
+//                             several servers, its post, its servers and which are free (nobody
+//                             there or walking there); what the robot would see of the counters;
+//                             on a change and every ~people_period_s (none without such a line)
 //   sim/cup_in_holder         std_msgs/Bool         latched; true once the attendant put the cup
 //   sim/people                visualization_msgs/MarkerArray  ground truth in frame map, every
 //                             ~people_period_s: a body cylinder (ns "body") and a facing arrow
@@ -47,7 +51,9 @@
 //   line_state         stand_in_line/LineState  the robot stands in line when robot_place >= 0
 //                      (the nearest service point's line, with robot_place people ahead), and
 //                      leaves it when robot_place is -1: the crowd behind then keeps its distance
-//                      and the attendant serves it at the head
+//                      and the attendant serves it at the head. In a line that feeds several
+//                      servers, robot_server >= 0 sends it to that server (when it is the head
+//                      and the server is free; else the request is logged and ignored)
 // Parameters (private; an unknown one is an error):
 //   ~scenario          scenario YAML (data/scenarios/*.yaml; required)
 //   ~config            sim YAML (config/sim.yaml; default: the package's, found above the
@@ -82,6 +88,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "stand_in_line/LineState.h"
+#include "stand_in_line/ServersFree.h"
 #include "stand_in_line/sim/robot_model.h"
 #include "stand_in_line/sim/simulation.h"
 
@@ -90,6 +97,9 @@ namespace stand_in_line_ros {
 // Ground-truth people of `sim` as markers in frame "map" (see sim/people above).
 visualization_msgs::MarkerArray SimPeopleMarkers(const stand_in_line::sim::Simulation& sim,
                                                  const ros::Time& stamp);
+// The lines of `sim` that feed several servers, with which servers are free (servers_free above).
+stand_in_line::ServersFree SimServersFree(const stand_in_line::sim::Simulation& sim,
+                                          const ros::Time& stamp);
 
 class SimNode {
  public:
@@ -108,6 +118,7 @@ class SimNode {
     std::vector<std::string> said;
     std::optional<int> line_place;  // robot_place of the last line_state (-1: not in line)
     bool line_state_new = false;
+    int line_server = -1;  // robot_server of the last line_state (-1: none)
   };
 
   void OnCmdVel(const geometry_msgs::Twist& twist);
@@ -131,6 +142,7 @@ class SimNode {
   std::string pan_joint_, tilt_joint_;
   double next_camera_ = 0, next_people_ = 0;
   bool cup_published_ = false;
+  std::optional<stand_in_line::ServersFree> servers_published_;  // the last one sent
 
   std::mutex mutex_;  // guards inbox_ and the sim time the callbacks read
   Inbox inbox_;
@@ -138,7 +150,8 @@ class SimNode {
   std::atomic<bool> stereo_enabled_{true};
   std::atomic<bool> stop_{false};
 
-  ros::Publisher clock_pub_, odom_pub_, scan_pub_, bump_pub_, answer_pub_, cup_pub_, people_pub_;
+  ros::Publisher clock_pub_, odom_pub_, scan_pub_, bump_pub_, answer_pub_, cup_pub_, people_pub_,
+      servers_pub_;
   std::vector<ros::Publisher> sonar_pubs_;
   ros::Publisher left_pub_, right_pub_, left_info_pub_, right_info_pub_, holder_pub_;
   ros::Subscriber cmd_sub_, joints_sub_, say_sub_, enable_sub_, line_sub_;

@@ -5,7 +5,9 @@
 // Action server:
 //   stand_in_line   stand_in_line/StandInLineAction
 //     goal      service (PointStamped, any frame tf can bring to ~map_frame) and line_direction
-//               [rad, in the service's frame]; a non-finite value or an unknown frame is
+//               [rad, in the service's frame]; for a line that feeds several servers, servers
+//               (their poses in the same frame: the head waits at service and goes to whichever
+//               servers_free says is free); a non-finite value or an unknown frame is
 //               rejected with the reason in the result (and one logged line)
 //     feedback  state (behavior/stand_in_line.h ToString(LineState)), place_in_line (people
 //               ahead; -1 = not in line yet), every cycle the state or place changes
@@ -32,9 +34,16 @@
 #include "stand_in_line/StandInLineAction.h"
 #include "stand_in_line/behavior/stand_in_line.h"
 #include "stand_in_line/ros/behavior_io.h"
+#include "stand_in_line/sim/scenario.h"
 #include "stand_in_line/sim/trial.h"
 
 namespace stand_in_line_ros {
+
+// The goal that joins line `line` of `scenario` (an index into its service points, a line
+// people queue in, not a fed server): its point of service and direction, and the servers it
+// feeds, in frame `frame` (the scenario's map). Throws std::out_of_range for another index.
+stand_in_line::StandInLineGoal LineGoalOf(const stand_in_line::sim::Scenario& scenario, int line,
+                                          const std::string& frame = "map");
 
 // The behaviour's configuration as the trials load it, from ~package_root.
 stand_in_line::sim::TrialConfig LoadBehaviorConfig(NodeParams* params);
@@ -60,6 +69,7 @@ class StandInLineNode {
   std::optional<stand_in_line::social::LineModel> model_;
   std::optional<stand_in_line::behavior::StandInLine> line_;
   stand_in_line::behavior::StandInLineTask task_;
+  size_t service_ = 0;  // the chosen point of service (the behaviour's last output)
   std::optional<Server::GoalHandle> active_;
   std::string last_state_;
   int last_place_ = -2;

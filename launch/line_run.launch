@@ -1,0 +1,33 @@
+<launch>
+  <!-- The robot stands in a scenario's line (paper §3.2) on the simulated Xavier: sim.launch's
+       world and modules, the stand_in_line behaviour, and join_line, which sends it the goal of
+       the scenario's line (its servers too, for a line that feeds several: feeds.yaml) and
+       exits 0 when the robot was served. The launch ends when join_line does (required).
+         roslaunch stand_in_line line_run.launch scenario:=$(rospack find stand_in_line)/data/scenarios/feeds.yaml
+                   [line:=queue] [rviz:=true] [realtime_factor:=1.0] -->
+  <arg name="scenario" default="$(find stand_in_line)/data/scenarios/straight_3.yaml"/>
+  <arg name="line" default="" doc="the service point whose line to join ('': the first line)"/>
+  <arg name="rviz" default="false"/>
+  <arg name="realtime_factor" default="1.0"/>
+  <arg name="seed" default="-1" doc="-1: the scenario's seed"/>
+  <arg name="join" default="true" doc="run join_line (false: send the goal yourself)"/>
+
+  <include file="$(find stand_in_line)/launch/sim.launch">
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="realtime_factor" value="$(arg realtime_factor)"/>
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
+
+  <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen">
+    <param name="package_root" value="$(find stand_in_line)"/>
+  </node>
+
+  <node pkg="stand_in_line" type="join_line" name="join_line" output="screen" required="true"
+        if="$(arg join)">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="line" value="$(arg line)"/>
+  </node>
+
+  <node pkg="rviz" type="rviz" name="rviz" if="$(arg rviz)"
+        args="-d $(find stand_in_line)/config/stand_in_line.rviz"/>
+</launch>
