@@ -92,16 +92,13 @@ void BehaviorIo::OnServersFree(const stand_in_line::ServersFree::ConstPtr& msg) 
     try {
       const Pose2 f = PoseOf(tf_buffer_.lookupTransform(map_frame_, m.header.frame_id, ros::Time(0),
                                                         ros::Duration(0.2)));
-      const double c = std::cos(f.yaw), s = std::sin(f.yaw);
       for (stand_in_line::LineServers& line : m.lines) {
-        const double x = line.service.x, y = line.service.y;
-        line.service.x = f.x + c * x - s * y;
-        line.service.y = f.y + s * x + c * y;
+        const Eigen::Vector2d post = stand_in_line::navigation::TransformPoint(
+            f, Eigen::Vector2d(line.service.x, line.service.y));
+        line.service.x = post.x();
+        line.service.y = post.y();
         for (geometry_msgs::Pose2D& p : line.servers) {
-          const double px = p.x, py = p.y;
-          p.x = f.x + c * px - s * py;
-          p.y = f.y + s * px + c * py;
-          p.theta = stand_in_line::navigation::Wrap(p.theta + f.yaw);
+          p = ToPose2D(stand_in_line::navigation::Compose(f, FromRos(p)));
         }
       }
     } catch (const tf2::TransformException& e) {

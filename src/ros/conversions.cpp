@@ -300,6 +300,18 @@ stand_in_line::navigation::Pose2 FromRos(const geometry_msgs::Pose& pose) {
   return {pose.position.x, pose.position.y, tf2::getYaw(pose.orientation)};
 }
 
+geometry_msgs::Pose2D ToPose2D(const stand_in_line::navigation::Pose2& pose) {
+  geometry_msgs::Pose2D p;
+  p.x = pose.x;
+  p.y = pose.y;
+  p.theta = pose.yaw;
+  return p;
+}
+
+stand_in_line::navigation::Pose2 FromRos(const geometry_msgs::Pose2D& pose) {
+  return {pose.x, pose.y, pose.theta};
+}
+
 nav_msgs::Path PathToRos(const std::vector<Eigen::Vector2d>& points,
                          const std_msgs::Header& header) {
   nav_msgs::Path path;

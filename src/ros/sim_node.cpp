@@ -100,11 +100,7 @@ stand_in_line::ServersFree SimServersFree(const Simulation& sim, const ros::Time
     stand_in_line::LineServers line;
     line.service = ToPoint(points[i].pose.x, points[i].pose.y, 0.0);
     for (const int server : sim.scenario().Servers(i)) {
-      geometry_msgs::Pose2D p;
-      p.x = points[server].pose.x;
-      p.y = points[server].pose.y;
-      p.theta = points[server].pose.yaw;
-      line.servers.push_back(p);
+      line.servers.push_back(ToPose2D(points[server].pose));
     }
     for (const bool f : sim.ServersFree(i)) line.free.push_back(f);
     msg.lines.push_back(std::move(line));
@@ -283,19 +279,12 @@ void SimNode::ApplyInbox() {
     }
   }
   if (in.line_server >= 0 && sim_->RobotLine() && !sim_->RobotServer()) {
-    // As the trials' judge (sim::Trial::GoToServer), but the sim cannot fail the run: a request
+    // The trials' rule (Simulation::ServerRefusal), but the sim cannot fail the run: a request
     // it cannot carry out is logged, and the robot stays in its line.
     const auto& line = sim_->scenario().service_points.at(static_cast<size_t>(*sim_->RobotLine()));
     const int server = in.line_server;
-    if (server >= static_cast<int>(line.feeds.size())) {
-      ROS_ERROR_THROTTLE(5.0, "sim: line %s has no server %d (it feeds %zu)", line.name.c_str(),
-                         server, line.feeds.size());
-    } else if (sim_->RobotPlace() > 0) {
-      ROS_WARN_THROTTLE(5.0, "sim: the robot goes to server %s with %d people still ahead",
-                        line.feeds[server].c_str(), sim_->RobotPlace());
-    } else if (!sim_->ServersFree(*sim_->RobotLine())[server]) {
-      ROS_WARN_THROTTLE(5.0, "sim: the robot goes to server %s while someone else is there",
-                        line.feeds[server].c_str());
+    if (const std::optional<std::string> why = sim_->ServerRefusal(server)) {
+      ROS_WARN_THROTTLE(5.0, "sim: the robot went to %s: not sent there", why->c_str());
     } else {
       ROS_INFO("sim: the robot leaves the head of line %s for server %s", line.name.c_str(),
                line.feeds[server].c_str());

@@ -11,6 +11,8 @@
 #include <tf2/utils.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
+#include "stand_in_line/ros/conversions.h"
+
 namespace stand_in_line_ros {
 
 using stand_in_line::behavior::LineState;
@@ -29,11 +31,7 @@ stand_in_line::StandInLineGoal LineGoalOf(const stand_in_line::sim::Scenario& sc
   goal.service.point.y = sp.pose.y;
   goal.line_direction = sp.line_direction;
   for (const int server : scenario.Servers(line)) {
-    geometry_msgs::Pose2D p;
-    p.x = scenario.service_points[server].pose.x;
-    p.y = scenario.service_points[server].pose.y;
-    p.theta = scenario.service_points[server].pose.yaw;
-    goal.servers.push_back(p);
+    goal.servers.push_back(ToPose2D(scenario.service_points[server].pose));
   }
   return goal;
 }
@@ -110,17 +108,14 @@ void StandInLineNode::OnGoal(Server::GoalHandle goal) {
         sp.point, sp.direction,
         Eigen::Vector2d(r.transform.translation.x, r.transform.translation.y));
     // A line that feeds several servers: where each serves, in the map frame.
-    const double c = std::cos(tf2::getYaw(t.transform.rotation));
-    const double s = std::sin(tf2::getYaw(t.transform.rotation));
+    const stand_in_line::social::Pose2 frame_in_map{
+        t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation)};
     for (const geometry_msgs::Pose2D& server : g.servers) {
       if (!std::isfinite(server.x) || !std::isfinite(server.y) || !std::isfinite(server.theta)) {
         reject("servers must be finite");
         return;
       }
-      sp.servers.push_back(
-          {t.transform.translation.x + c * server.x - s * server.y,
-           t.transform.translation.y + s * server.x + c * server.y,
-           stand_in_line::navigation::Wrap(server.theta + tf2::getYaw(t.transform.rotation))});
+      sp.servers.push_back(stand_in_line::navigation::Compose(frame_in_map, FromRos(server)));
     }
     task.services.push_back(sp);
     line_.emplace(config_.line, *model_, task);

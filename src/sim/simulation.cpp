@@ -358,6 +358,22 @@ void Simulation::SetRobotAtServer(std::optional<int> server) {
   if (robot_line_) crowds_[*robot_line_]->SetRobotAtServer(server);
 }
 
+std::optional<std::string> Simulation::ServerRefusal(int server) const {
+  if (!robot_line_) return "server " + std::to_string(server) + " while in no line";
+  const ServicePointSpec& line = scenario_.service_points[*robot_line_];
+  if (server < 0 || server >= static_cast<int>(line.feeds.size())) {
+    return "server " + std::to_string(server) + ", which line " + line.name + " does not have";
+  }
+  if (RobotPlace() > 0) {
+    return "server " + line.feeds[server] + " with " + std::to_string(RobotPlace()) +
+           " people still ahead";
+  }
+  if (!crowds_[*robot_line_]->ServerFree(server)) {
+    return "server " + line.feeds[server] + " while someone else was there";
+  }
+  return std::nullopt;
+}
+
 std::vector<bool> Simulation::ServersFree(int line) const {
   const Crowd& c = *crowds_.at(line);
   std::vector<bool> free(c.NumServers());

@@ -615,20 +615,13 @@ int Trial::LineIndex(int service) const {
 }
 
 void Trial::GoToServer(int server) {
-  const Simulation& s = *sim_;
-  const ServicePointSpec& line = scenario_.service_points[*s.RobotLine()];
-  if (server < 0 || server >= static_cast<int>(line.feeds.size())) {
-    End(false, "went to server " + std::to_string(server) + ", which line " + line.name +
-                   " does not have");
-  } else if (s.RobotPlace() > 0) {
-    End(false, "went to server " + line.feeds[server] + " with " + std::to_string(s.RobotPlace()) +
-                   " people still ahead");
-  } else if (!s.ServersFree(*s.RobotLine())[server]) {
-    End(false, "went to server " + line.feeds[server] + " while someone else was there");
-  } else {
-    Log("leaves the head of line " + line.name + " for server " + line.feeds[server]);
-    sim_->SetRobotAtServer(server);
+  if (const std::optional<std::string> why = sim_->ServerRefusal(server)) {
+    End(false, "went to " + *why);
+    return;
   }
+  const ServicePointSpec& line = scenario_.service_points[*sim_->RobotLine()];
+  Log("leaves the head of line " + line.name + " for server " + line.feeds[server]);
+  sim_->SetRobotAtServer(server);
 }
 
 TrialResult Trial::Run() {

@@ -299,6 +299,12 @@ TEST(PoseConversion, RoundTripAndYawOnly) {
   EXPECT_DOUBLE_EQ(back.x, 1.5);
   EXPECT_DOUBLE_EQ(back.y, -2.0);
   EXPECT_NEAR(back.yaw, -2.8, 1e-12);
+  const geometry_msgs::Pose2D flat = ToPose2D(p);
+  EXPECT_DOUBLE_EQ(flat.theta, -2.8);
+  const stand_in_line::navigation::Pose2 flat_back = FromRos(flat);
+  EXPECT_DOUBLE_EQ(flat_back.x, 1.5);
+  EXPECT_DOUBLE_EQ(flat_back.y, -2.0);
+  EXPECT_DOUBLE_EQ(flat_back.yaw, -2.8);
 }
 
 // Each pose of a path faces the next point; the last keeps the last segment's heading.

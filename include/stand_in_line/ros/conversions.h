@@ -117,6 +117,9 @@ nav_msgs::OccupancyGrid ToRos(const stand_in_line::navigation::OccupancyMap& map
 // the quaternion; roll and pitch are dropped).
 geometry_msgs::Pose ToRos(const stand_in_line::navigation::Pose2& pose);
 stand_in_line::navigation::Pose2 FromRos(const geometry_msgs::Pose& pose);
+// The same as a geometry_msgs/Pose2D (theta = yaw) and back.
+geometry_msgs::Pose2D ToPose2D(const stand_in_line::navigation::Pose2& pose);
+stand_in_line::navigation::Pose2 FromRos(const geometry_msgs::Pose2D& pose);
 
 // A plan's points (map frame) as a nav_msgs/Path; each pose faces the next point.
 nav_msgs::Path PathToRos(const std::vector<Eigen::Vector2d>& points,

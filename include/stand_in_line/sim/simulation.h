@@ -113,6 +113,11 @@ class Simulation {
   // then leaves the line (the next person moves up to the wait spot), that server is busy and
   // nobody walks to it. Throws std::out_of_range when the robot's line has no such server.
   void SetRobotAtServer(std::optional<int> server);
+  // Why the robot, in its line (SetRobotInLine), may not go to server `server` now, said as what
+  // follows "went to": "server N, which line L does not have", "server S with K people still
+  // ahead", "server S while someone else was there"; nullopt when it may (it is the head and the
+  // server is free). A trial ends on such a request; the ROS sim logs it.
+  std::optional<std::string> ServerRefusal(int server) const;
 
   // Advances one control period.
   void Step();
