@@ -20,5 +20,6 @@ int RunCoffeeRun(const Args& args, std::ostream& out, std::ostream& err);
 int RunCalibrate(const Args& args, std::ostream& out, std::ostream& err);
 int RunCameraInfo(const Args& args, std::ostream& out, std::ostream& err);
 int RunRectify(const Args& args, std::ostream& out, std::ostream& err);
+int RunScenario(const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace stand_in_line::tools

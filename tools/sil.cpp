@@ -18,6 +18,7 @@ commands:
   render   render a stereo pair of a scene with the Bullet ray-cast renderer
   personal-space  show the personal-space table or fit it to trials (paper §2)
   line     find the line of people at a point of service and where to join it
+  scenario generate sites and scenarios (sil scenario generate), check a scenario
   trials   run headless simulated trials of a scenario and judge them
   coffee-run  one simulated coffee errand (Table 2), told step by step
 
@@ -54,6 +55,9 @@ int main(int argc, char** argv) {
     }
     if (command == "camera-info") {
       return stand_in_line::tools::RunCameraInfo(args, std::cout, std::cerr);
+    }
+    if (command == "scenario") {
+      return stand_in_line::tools::RunScenario(args, std::cout, std::cerr);
     }
     if (command == "rectify") return stand_in_line::tools::RunRectify(args, std::cout, std::cerr);
   } catch (const std::exception& e) {

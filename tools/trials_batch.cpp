@@ -172,6 +172,7 @@ std::string FileDigest(const std::string& path) {
 }
 
 std::string RowLabel(const Json& trial) {
+  if (trial.contains("label")) return trial.at("label").get<std::string>();
   if (!trial.contains("scenario")) return "";
   return std::filesystem::path(trial.at("scenario").get<std::string>()).stem().string();
 }

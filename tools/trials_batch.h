@@ -43,8 +43,8 @@ std::vector<int> ShareOf(const Shard& shard, int units);
 // scenario file apart. Throws std::runtime_error when the file cannot be read.
 std::string FileDigest(const std::string& path);
 
-// The row label of a trial of the table: the file name (without .yaml) of its "scenario" in a
-// batch of several scenarios, empty otherwise.
+// The row label of a trial of the table: its "label" (a batch of several scenarios names each
+// row), else the file name (without .yaml) of its "scenario", else empty.
 std::string RowLabel(const nlohmann::ordered_json& trial);
 
 // One row of the trials table from a trial's JSON (TrialResult::ToJson()), after its label

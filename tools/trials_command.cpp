@@ -1,5 +1,7 @@
 // sil trials: headless trials of standing in line (and the coffee errand) in the simulator.
 
+#include <stdlib.h>  // mkdtemp
+
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
@@ -16,6 +18,7 @@
 #include "args.h"
 #include "commands.h"
 #include "stand_in_line/common/option_fields.h"
+#include "stand_in_line/sim/generator.h"
 #include "stand_in_line/sim/scenario.h"
 #include "stand_in_line/sim/trace.h"
 #include "stand_in_line/sim/trial.h"
@@ -33,6 +36,7 @@ constexpr const char* kTrialsUsage =
     R"(usage: sil trials --scenario S.yaml [--scenario S2.yaml ...] [--trials N] [--seed K]
                   [--jobs J] [--verbose] [--json OUT.json] [--trace DIR] [--root DIR]
                   [--shard I/N]
+       sil trials --generate K [--seed S] [--task line|coffee] [--out DIR] [--trials N] ...
        sil trials merge SHARD.json... [--json ALL.json]
 
 Runs N trials of the scenario (seeds K, K+1, ...) through the full loop: rendered stereo ->
@@ -43,7 +47,16 @@ writes JSON:
     "line_cuts", "min_clearance_m", "spacing_error_m", ...}],
    "summary": {"trials", "success_rate", "collisions", "line_cuts"}}
 With several scenarios, N trials of each, in the order given; each row starts with its
-scenario's file name, the JSON has "scenarios": [...] and each trial its "scenario".
+scenario's file name (with its folder's name when two share one), the JSON has
+"scenarios": [...] and each trial its "scenario" and "label".
+
+With --generate K, the scenarios are K generated ones (sil scenario generate, the distributions
+in include/stand_in_line/sim/generator.h) of generator seeds S, S+1, ..., S+K-1 (S: --seed,
+default 1), each run with its own seed; each row is named <task>_<seed> and its JSON has
+"generator_seed" and "task", so that any row is regenerated and rerun alone with
+  sil scenario generate --seed <seed> --task <task> --out D && sil trials --scenario D/scenario.yaml
+The generated files are kept in --out DIR (DIR/<task>_<seed>/), else in a temporary folder
+removed at the end (shards need --out: the merge checks every shard ran the same files).
 
 A batch (the scenarios times the seeds) splits into N shards that can run on other hosts:
 --shard I/N runs shard I's share (every N-th trial of the batch, from its I-th) and writes it
@@ -53,8 +66,12 @@ job array and GNU parallel: scripts/trials.sbatch, scripts/trials_parallel.sh.
 
 options:
   --scenario FILE  the scenario (see data/scenarios/README.md); may be given several times
+  --generate K     run K generated scenarios instead (1 <= K <= 10000)
+  --task T         line (default) or coffee: the generated scenarios' task
+  --out DIR        keep the generated scenarios in DIR
   --trials N       number of trials (of each scenario; default 1)
-  --seed K         first seed (default: each scenario's seed)
+  --seed K         first seed (default: each scenario's seed); with --generate, the first
+                   generator seed (default 1)
   --jobs J         trials run in parallel (default 1; each trial is deterministic for its seed)
   --json FILE      write the results as JSON
   --trace DIR      draw each trial as a top view, DIR/trial_<seed>.png (paper Figure 16;
@@ -87,6 +104,75 @@ std::string RootOf(const ArgParser& parser, const std::string& scenario_path) {
   return root;
 }
 
+// The scenarios of --generate K: written to --out DIR, else to a temporary folder removed when
+// the batch ends.
+struct GeneratedBatch {
+  std::string task;
+  std::vector<std::uint64_t> seeds;
+  std::vector<std::string> paths, labels;
+  fs::path temporary;  // empty when kept
+  GeneratedBatch() = default;
+  GeneratedBatch(const GeneratedBatch&) = delete;
+  GeneratedBatch& operator=(const GeneratedBatch&) = delete;
+  GeneratedBatch(GeneratedBatch&&) = delete;
+  GeneratedBatch& operator=(GeneratedBatch&&) = delete;
+  ~GeneratedBatch() {
+    std::error_code ignored;
+    if (!temporary.empty()) fs::remove_all(temporary, ignored);
+  }
+};
+
+void GenerateBatch(const ArgParser& parser, GeneratedBatch* out) {
+  GeneratedBatch& batch = *out;
+  const long long count = parser.Integer("--generate", 1, 1, 10000);
+  const auto first = static_cast<std::uint64_t>(
+      parser.Integer("--seed", 1, 0, static_cast<long long>(sim::kMaxSeed) - (count - 1)));
+  batch.task = parser.Get("--task").value_or("line");
+  sim::Task task = sim::Task::kLine;
+  if (batch.task == "coffee") {
+    task = sim::Task::kCoffee;
+  } else if (batch.task != "line") {
+    throw std::invalid_argument("--task must be line or coffee, got '" + batch.task + "'");
+  }
+  fs::path dir;
+  if (const auto out = parser.Get("--out")) {
+    dir = *out;
+  } else {
+    std::string name = (fs::temp_directory_path() / "sil-generated-XXXXXX").string();
+    if (mkdtemp(name.data()) == nullptr) throw std::runtime_error(name + ": cannot create");
+    dir = name;
+    batch.temporary = dir;
+  }
+  for (long long k = 0; k < count; ++k) {
+    const std::uint64_t seed = first + static_cast<std::uint64_t>(k);
+    const std::string label = batch.task + "_" + std::to_string(seed);
+    batch.seeds.push_back(seed);
+    batch.labels.push_back(label);
+    batch.paths.push_back(sim::WriteGenerated(sim::Generate(seed, task), (dir / label).string()));
+  }
+}
+
+// The rows' names of several scenario files: their file names without .yaml, or, when two share
+// one (generated scenarios are all scenario.yaml), each with its folder's name before it.
+std::vector<std::string> ScenarioLabels(const std::vector<std::string>& paths) {
+  for (const bool with_folder : {false, true}) {
+    std::vector<std::string> labels;
+    for (const std::string& path : paths) {
+      const fs::path p(path);
+      labels.push_back(with_folder ? p.parent_path().filename().string() + "_" + p.stem().string()
+                                   : p.stem().string());
+    }
+    bool distinct = true;
+    for (size_t a = 0; a < labels.size() && distinct; ++a) {
+      for (size_t b = a + 1; b < labels.size() && distinct; ++b) distinct = labels[a] != labels[b];
+    }
+    if (distinct) return labels;
+  }
+  throw std::invalid_argument(
+      "two scenarios have the same folder and file names; rename one (the rows and the traces "
+      "are named after them)");
+}
+
 }  // namespace
 
 int RunTrials(const Args& args, std::ostream& out, std::ostream& err) {
@@ -94,17 +180,38 @@ int RunTrials(const Args& args, std::ostream& out, std::ostream& err) {
     return RunTrialsMerge(Args(args.begin() + 1, args.end()), out, err);
   }
   try {
-    const ArgParser parser(
-        args,
-        {"--scenario", "--trials", "--seed", "--jobs", "--json", "--trace", "--root", "--shard"},
-        {"--help", "-h", "--verbose"}, {"--scenario"});
+    const ArgParser parser(args,
+                           {"--scenario", "--trials", "--seed", "--jobs", "--json", "--trace",
+                            "--root", "--shard", "--generate", "--task", "--out"},
+                           {"--help", "-h", "--verbose"}, {"--scenario"});
     if (parser.Flag("--help") || parser.Flag("-h")) {
       out << kTrialsUsage;
       return 0;
     }
-    parser.Require("--scenario");
-    const std::vector<std::string>& paths = parser.All("--scenario");
-    const bool several = paths.size() > 1;
+    const bool generate = parser.Has("--generate");
+    if (generate == parser.Has("--scenario")) {
+      throw std::invalid_argument("give --scenario or --generate (one of them)");
+    }
+    for (const char* key : {"--task", "--out"}) {
+      if (!generate && parser.Has(key)) {
+        throw std::invalid_argument(std::string(key) + " is for --generate");
+      }
+    }
+    std::vector<std::string> paths;
+    std::vector<std::string> labels;  // the rows' and the traces' names of the scenarios
+    std::optional<GeneratedBatch> generated;
+    if (generate) {
+      if (parser.Has("--shard") && !parser.Has("--out")) {
+        throw std::invalid_argument(
+            "--shard with --generate needs --out (every shard must run the same files)");
+      }
+      GenerateBatch(parser, &generated.emplace());
+      paths = generated->paths;
+      labels = generated->labels;
+    } else {
+      paths = parser.All("--scenario");
+    }
+    const bool several = paths.size() > 1 || generate;
     const int trials = static_cast<int>(parser.Integer("--trials", 1, 1, kMaxTrials));
     const int jobs = static_cast<int>(parser.Integer("--jobs", 1, 1, 64));
     std::optional<Shard> shard;
@@ -116,25 +223,19 @@ int RunTrials(const Args& args, std::ostream& out, std::ostream& err) {
     }
     std::vector<sim::Scenario> scenarios;
     std::vector<std::uint64_t> first_seeds;
-    std::vector<std::string> labels;  // the rows' and the traces' names of the scenarios
     for (const std::string& path : paths) {
       scenarios.push_back(sim::Scenario::Load(path));
-      // Seeds K .. K + N - 1 must all be seeds a scenario may give.
-      first_seeds.push_back(static_cast<std::uint64_t>(
-          parser.Integer("--seed", static_cast<long long>(scenarios.back().seed), 0,
-                         static_cast<long long>(sim::kMaxSeed) - (trials - 1))));
-      if (several) {
-        labels.push_back(fs::path(path).stem().string());
-        for (size_t k = 0; k + 1 < labels.size(); ++k) {
-          if (labels[k] == labels.back()) {
-            throw std::invalid_argument("scenarios " + paths[k] + " and " + path +
-                                        " have the same file name; rename one");
-          }
-        }
-      }
+      // Seeds K .. K + N - 1 must all be seeds a scenario may give; a generated scenario runs
+      // with its own (its generator seed).
+      first_seeds.push_back(generate
+                                ? scenarios.back().seed
+                                : static_cast<std::uint64_t>(parser.Integer(
+                                      "--seed", static_cast<long long>(scenarios.back().seed), 0,
+                                      static_cast<long long>(sim::kMaxSeed) - (trials - 1))));
     }
-    const std::string root = RootOf(parser, paths.front());
-    for (const std::string& path : paths) {
+    if (several && !generate) labels = ScenarioLabels(paths);
+    const std::string root = generate ? RootOf(parser, ".") : RootOf(parser, paths.front());
+    for (const std::string& path : generate ? std::vector<std::string>() : paths) {
       if (const std::string r = RootOf(parser, path); r != root) {
         throw std::invalid_argument("scenarios under different package roots (" + root + ", " + r +
                                     "); use --root");
@@ -182,9 +283,11 @@ int RunTrials(const Args& args, std::ostream& out, std::ostream& err) {
           results[i] = trial.Run();
           if (trace_dir) {
             const sim::TrialResult& r = results[i];
-            const std::string title = fs::path(paths[unit.scenario]).filename().string() +
-                                      "  seed " + std::to_string(seed) + ": " +
-                                      (r.success ? "success" : "FAILED") + " - " + r.reason;
+            const std::string title =
+                (several ? labels[unit.scenario]
+                         : fs::path(paths[unit.scenario]).filename().string()) +
+                "  seed " + std::to_string(seed) + ": " + (r.success ? "success" : "FAILED") +
+                " - " + r.reason;
             const cv::Mat picture =
                 sim::DrawTrace(scenario, trial.Trace(), config.model->BaseRadius(), title);
             const std::string name = (several ? labels[unit.scenario] + "_" : std::string()) +
@@ -201,6 +304,11 @@ int RunTrials(const Args& args, std::ostream& out, std::ostream& err) {
         const nlohmann::ordered_json result = results[i].ToJson();
         if (several) {
           rows[i]["scenario"] = paths[unit.scenario];
+          rows[i]["label"] = labels[unit.scenario];
+          if (generated) {
+            rows[i]["generator_seed"] = generated->seeds[unit.scenario];
+            rows[i]["task"] = generated->task;
+          }
           for (const auto& [key, value] : result.items()) rows[i][key] = value;
         } else {
           rows[i] = result;
@@ -221,6 +329,11 @@ int RunTrials(const Args& args, std::ostream& out, std::ostream& err) {
     for (auto& t : pool) t.join();
 
     nlohmann::ordered_json j;
+    if (generated) {
+      j["generated"] = {{"task", generated->task},
+                        {"first_seed", generated->seeds.front()},
+                        {"count", generated->seeds.size()}};
+    }
     if (several) {
       j["scenarios"] = paths;
     } else {

@@ -193,12 +193,15 @@ TEST_F(TrialsBatch, BadShardsAreOneLineErrors) {
       "trials --scenario " + Path("empty_1s.yaml") + " --root " + kSource + " --shard 1/1",
       "--shard needs --json");
   EXPECT_FALSE(fs::exists(Path("x.json")));
-  // Several scenarios need distinct file names (their rows and traces are named by them).
-  fs::create_directories(dir_ / "other");
-  fs::copy_file(Path("empty_1s.yaml"), dir_ / "other" / "empty_1s.yaml");
-  ExpectOneLineError("trials --scenario " + Path("empty_1s.yaml") + " --scenario " +
-                         Path("other/empty_1s.yaml") + " --root " + kSource,
-                     "the same file name");
+  // Several scenarios need distinct names (their rows and traces are named by them): the file
+  // names, else the folders' and the files' names.
+  for (const char* folder : {"a/other", "b/other"}) {
+    fs::create_directories(dir_ / folder);
+    fs::copy_file(Path("empty_1s.yaml"), dir_ / folder / "empty_1s.yaml");
+  }
+  ExpectOneLineError("trials --scenario " + Path("a/other/empty_1s.yaml") + " --scenario " +
+                         Path("b/other/empty_1s.yaml") + " --root " + kSource,
+                     "the same folder and file names");
   ExpectOneLineError("trials --scenario " + Path("empty_1s.yaml") + " --seed 1 --seed 2",
                      "option --seed given twice");
 }
