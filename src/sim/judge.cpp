@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <utility>
+#include <vector>
 
 #include "stand_in_line/common/format.h"
 
@@ -18,6 +20,41 @@ constexpr double kContact = Base::kContactMargin + 1e-3;
 
 std::string Fixed(double v, int digits = 1) { return FormatFixed(v, digits); }
 
+// [m] the base moved this far in a control cycle: it was translating.
+constexpr double kMoved = 1e-4;
+// [m/s] a translational velocity (had, commanded) at rest.
+constexpr double kAtRest = 1e-3;
+
+// World person indices of the robot's neighbours (-1: none).
+struct Neighbours {
+  int ahead = -1, behind = -1;
+};
+
+// Directly ahead of and behind the robot while it stands in line (it has entered, is in the
+// simulation's line and not at a server); before it enters, the last person of `line` while
+// the robot is beyond them along the line (it comes up behind them to join) as `ahead`.
+Neighbours NeighboursOf(const Simulation& s, bool entered, int line) {
+  Neighbours n;
+  if (entered) {
+    if (!s.RobotLine() || s.RobotServer()) return n;
+    const int l = *s.RobotLine();
+    const std::vector<int> order = s.crowd(l).LineOrder();
+    const int place = s.RobotPlace(), size = static_cast<int>(order.size());
+    if (place > 0 && place <= size) n.ahead = s.WorldIndex(l, order[place - 1]);
+    if (place >= 0 && place < size) n.behind = s.WorldIndex(l, order[place]);
+    return n;
+  }
+  if (line < 0 || line >= s.NumLines() || !s.IsLine(line)) return n;
+  const Crowd& crowd = s.crowd(line);
+  const std::vector<int> order = crowd.LineOrder();
+  if (order.empty()) return n;
+  const Pose2 last = crowd.Pose(order.back()), robot = s.TruePose();
+  if (crowd.ArcLength({robot.x, robot.y}) > crowd.ArcLength({last.x, last.y})) {
+    n.ahead = s.WorldIndex(line, order.back());
+  }
+  return n;
+}
+
 }  // namespace
 
 nlohmann::ordered_json TrialResult::ToJson() const {
@@ -27,8 +64,12 @@ nlohmann::ordered_json TrialResult::ToJson() const {
   j["reason"] = reason;
   j["time_s"] = time_s;
   j["collisions"] = collisions;
+  j["robot_collisions"] = robot_collisions;
+  j["person_collisions"] = person_collisions;
   j["line_cuts"] = line_cuts;
   j["min_clearance_m"] = min_clearance_m;
+  j["min_clearance_others_m"] = min_clearance_others_m;
+  j["min_clearance_ahead_m"] = min_clearance_ahead_m;
   j["spacing_error_m"] = spacing_error_m;
   j["place_at_entry"] = place_at_entry;
   j["served_before"] = served_before;
@@ -36,6 +77,7 @@ nlohmann::ordered_json TrialResult::ToJson() const {
   j["distance_m"] = distance_m;
   j["odometry_error_m"] = odometry_error_m;
   j["localization_error_mean_m"] = localization_error_mean_m;
+  j["localization_error_p95_m"] = localization_error_p95_m;
   j["localization_error_max_m"] = localization_error_max_m;
   j["localization_error_at_counter_m"] = localization_error_at_counter_m;
   j["replans"] = replans;
@@ -58,26 +100,62 @@ Judge::Judge(const Scenario& scenario, double serve_distance_m, social::Personal
 
 void Judge::Localization(const Pose2& estimate, const Pose2& truth) {
   const double err = std::hypot(estimate.x - truth.x, estimate.y - truth.y);
-  loc_error_sum_ += err;
-  ++loc_samples_;
+  loc_errors_.push_back(err);
   result_->localization_error_max_m = std::max(result_->localization_error_max_m, err);
 }
 
 std::optional<std::string> Judge::Observe(Simulation* sim, bool in_line, int line,
-                                          const Pose2& estimate, std::vector<std::string>* log) {
+                                          const Pose2& estimate, const Velocity& command,
+                                          std::vector<std::string>* log) {
   const Simulation& s = *sim;
   const Pose2 pose = s.TruePose();
-  result_->distance_m += std::hypot(pose.x - last_pose_.x, pose.y - last_pose_.y);
+  const double step = std::hypot(pose.x - last_pose_.x, pose.y - last_pose_.y);
+  result_->distance_m += step;
   last_pose_ = pose;
+  // The base translated this cycle: it moved, or had or was commanded a translational velocity
+  // (a step refused for a contact moves nothing and zeroes the velocity, but not what it had
+  // before nor the command). Turning in place does not count: the base is a cylinder about its
+  // turning axis, its rim comes no closer to anybody.
+  const double v_now = s.BaseVelocity().v;
+  const bool moving = step > kMoved || std::abs(v_before_) > kAtRest ||
+                      std::abs(command.v) > kAtRest || std::abs(v_now) > kAtRest;
+  v_before_ = v_now;
 
   const double clearance = s.PersonClearance();
   result_->min_clearance_m = std::min(result_->min_clearance_m, clearance);
+  const Neighbours n = NeighboursOf(s, entered_, line);
+  if (n.ahead < 0 && n.behind < 0) {
+    result_->min_clearance_others_m = std::min(result_->min_clearance_others_m, clearance);
+  } else {
+    result_->min_clearance_others_m =
+        std::min(result_->min_clearance_others_m,
+                 s.PersonClearance([&n](int p) { return p != n.ahead && p != n.behind; }));
+  }
+  if (entered_ && n.ahead >= 0) {
+    const double ahead = s.PersonClearance([&n](int p) { return p == n.ahead; });
+    result_->min_clearance_ahead_m = result_->min_clearance_ahead_m < 0
+                                         ? ahead
+                                         : std::min(result_->min_clearance_ahead_m, ahead);
+  }
+
+  // A contact that begins while the robot translates is the robot's, one that begins while it
+  // stands (or only turns) the person's; the robot driving against someone already touching it
+  // is its own as well.
   const bool contact = clearance < kContact || (s.Bumped() && clearance < 0.02);
-  if (contact && !in_contact_) {
+  const bool robot_contact = contact && moving;
+  std::optional<std::string> failure;
+  if (robot_contact && !robot_contact_) {
     ++result_->collisions;
-    return "collision with a person at t = " + Fixed(s.Time()) + " s";
+    ++result_->robot_collisions;
+    failure = "collision with a person at t = " + Fixed(s.Time()) + " s (the robot was moving)";
+  } else if (contact && !in_contact_) {
+    ++result_->collisions;
+    ++result_->person_collisions;
+    log->push_back("a person walked into the standing robot");
   }
   in_contact_ = contact;
+  robot_contact_ = robot_contact;
+  if (failure) return failure;
 
   if (in_line && !entered_) {
     entered_ = true;
@@ -166,7 +244,7 @@ std::pair<bool, std::string> Judge::Done(const Simulation& sim, int line) {
 
 void Judge::Finish(const Simulation& sim, bool success, const std::string& reason,
                    const std::string& final_state) {
-  result_->success = success && result_->collisions == 0 && result_->line_cuts == 0;
+  result_->success = success && result_->robot_collisions == 0 && result_->line_cuts == 0;
   result_->reason = reason;
   result_->time_s = sim.Time();
   result_->arrivals = sim.Arrivals();
@@ -174,7 +252,18 @@ void Judge::Finish(const Simulation& sim, bool success, const std::string& reaso
   result_->spacing_error_m = spacing_samples_ > 0 ? spacing_sum_ / spacing_samples_ : 0.0;
   const Pose2 t = sim.TruePose(), o = sim.Odometry();
   result_->odometry_error_m = std::hypot(t.x - o.x, t.y - o.y);
-  result_->localization_error_mean_m = loc_samples_ > 0 ? loc_error_sum_ / loc_samples_ : 0.0;
+  if (!loc_errors_.empty()) {
+    double sum = 0;
+    for (const double e : loc_errors_) sum += e;
+    result_->localization_error_mean_m = sum / static_cast<double>(loc_errors_.size());
+    // The nearest-rank 95th percentile: the smallest error no more than 5 % of the cycles
+    // exceeded.
+    std::vector<double> sorted = loc_errors_;
+    const auto rank =
+        static_cast<std::ptrdiff_t>(std::ceil(0.95 * static_cast<double>(sorted.size())) - 1);
+    std::nth_element(sorted.begin(), sorted.begin() + rank, sorted.end());
+    result_->localization_error_p95_m = sorted[rank];
+  }
 }
 
 }  // namespace stand_in_line::sim

@@ -518,7 +518,12 @@ cv::Mat Simulation::RenderHolderView() const {
   return renderer.RenderEye(parts, Eye::kLeft, inside);
 }
 
-double Simulation::PersonClearance() const {
+double Simulation::PersonClearance() const { return PersonClearance({}); }
+
+double Simulation::PersonClearance(const std::function<bool(int)>& counts) const {
+  const std::function<bool(int)> transparent =
+      counts ? std::function<bool(int)>([&counts](int person) { return !counts(person); })
+             : std::function<bool(int)>();
   const Pose2 p = base_.TruePose();
   const double r = robot_->BaseRadius();
   constexpr double kReach = 1.0;  // [m] beyond the rim
@@ -529,7 +534,7 @@ double Simulation::PersonClearance() const {
     for (int k = 0; k < kRays; ++k) {
       const double a = 2.0 * M_PI * k / kRays;
       const Eigen::Vector3d to = from + (r + kReach) * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
-      const auto hit = world_.RayCast(from, to);
+      const auto hit = world_.RayCast(from, to, transparent);
       if (hit && hit->person >= 0) best = std::min(best, hit->distance - r);
     }
   }

@@ -193,7 +193,8 @@ bool Trial::Step() {
   sim_->Step();
   std::vector<std::string> judged;
   const std::optional<std::string> failure =
-      judge_->Observe(sim_.get(), in_line, service_, loop_->EstimateAt(sim_->Odometry()), &judged);
+      judge_->Observe(sim_.get(), in_line, service_, loop_->EstimateAt(sim_->Odometry()),
+                      commands.velocity, &judged);
   for (const std::string& line : judged) Log(line);
   if (failure) {
     End(false, *failure);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -151,6 +152,11 @@ const PersonSpec& World::Person(int index) const { return people_.at(index); }
 const BodyModel& World::Body(int index) const { return bodies_.at(index); }
 
 std::optional<RayHit> World::RayCast(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
+  return RayCast(from, to, {});
+}
+
+std::optional<RayHit> World::RayCast(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                                     const std::function<bool(int)>& transparent) const {
   // Most rays of the renderer and the range sensors end on the floor or a wall, which are
   // planes and boxes: those are intersected exactly here, and Bullet's ray test (the triangle
   // meshes of the bodies) runs only for rays that pass through a person's bounding cylinder.
@@ -246,6 +252,7 @@ std::optional<RayHit> World::RayCast(const Eigen::Vector3d& from, const Eigen::V
   const double reach = best ? best->distance + 1e-3 : length;
   bool person = false;
   for (size_t i = 0; i < people_.size() && !person; ++i) {
+    if (transparent && transparent(static_cast<int>(i))) continue;
     const Eigen::Vector2d c(people_[i].x, people_[i].y);
     const Eigen::Vector2d o = from.head<2>() - c;
     const Eigen::Vector2d w = u.head<2>();
@@ -272,7 +279,20 @@ std::optional<RayHit> World::RayCast(const Eigen::Vector3d& from, const Eigen::V
   const Eigen::Vector3d end = from + std::min(length, reach) * u;
   const btVector3 a = ToBt(from);
   const btVector3 b = ToBt(end);
-  btCollisionWorld::ClosestRayResultCallback callback(a, b);
+  // Bullet's closest hit, skipping the transparent people's body parts.
+  struct Callback : btCollisionWorld::ClosestRayResultCallback {
+    Callback(const btVector3& a, const btVector3& b, const std::function<bool(int)>& transparent)
+        : ClosestRayResultCallback(a, b), transparent_(transparent) {}
+    bool needsCollision(btBroadphaseProxy* proxy) const override {
+      if (!ClosestRayResultCallback::needsCollision(proxy)) return false;
+      if (!transparent_) return true;
+      const auto* object = static_cast<const btCollisionObject*>(proxy->m_clientObject);
+      const int p = object->getUserIndex2();
+      return p < 0 || !transparent_(p);
+    }
+    const std::function<bool(int)>& transparent_;
+  };
+  Callback callback(a, b, transparent);
   world_->rayTest(a, b, callback);
   if (!callback.hasHit()) return best;
   RayHit hit;

@@ -13,6 +13,7 @@
 // Deterministic for a seed; no clock, no ROS.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <random>
@@ -190,6 +191,9 @@ class Simulation {
   // [m] the smallest gap between the base's cylinder and any person (horizontal rays at leg
   // and torso height), capped at 1 m; <= 0 is contact.
   double PersonClearance() const;
+  // The same gap to the people `counts(world person index)` says count; the others are not
+  // there for it (a bystander is measured through the person ahead of the robot).
+  double PersonClearance(const std::function<bool(int)>& counts) const;
   int Arrivals() const { return arrivals_; }
 
  private:

@@ -9,6 +9,7 @@
 // margin, so a ray hits the modelled surface itself (facets stay within 0.3 mm of the ideal
 // ellipse, cylinder and sphere).
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -69,6 +70,11 @@ class World {
   // The first surface along the segment from -> to [m], or nullopt. Not safe to call from
   // several threads at once (Bullet's broadphase keeps a shared traversal stack).
   std::optional<RayHit> RayCast(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
+  // The same, with the people for whom `transparent(person index)` is true not there (the
+  // judge measures its distance to a bystander through the person ahead). An empty function:
+  // nobody is transparent.
+  std::optional<RayHit> RayCast(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                                const std::function<bool(int)>& transparent) const;
 
   // The people as the detector should report them: torso centre, facing wrapped to (-pi, pi],
   // head_height = highest point of the person, chest_height = neck - 0.20 m, points = 0.
