@@ -138,7 +138,7 @@ void Trial::End(bool success, const std::string& reason) {
   Log(std::string(success ? "success: " : "failure: ") + reason);
   judge_->Finish(*sim_, success, reason, state_);
   AddStateTime();
-  trace_.Record(*sim_, state_, true);
+  trace_.Record(*sim_, loop_->EstimateAt(sim_->Odometry()), state_, true);
 }
 
 bool Trial::Step() {
@@ -201,7 +201,7 @@ bool Trial::Step() {
     return false;
   }
   if (on_step) on_step(*this);
-  trace_.Record(*sim_, state_, false);
+  trace_.Record(*sim_, loop_->EstimateAt(sim_->Odometry()), state_, false);
 
   if (failed) {
     End(false, "the behaviour failed: " + reason);
