@@ -97,8 +97,8 @@ void DrawLegend(cv::Mat* image, const cv::Rect& area, double robot_radius_px, do
              2, cv::LINE_AA);
   }
   row("robot, true path");
-  cv::line(panel, cv::Point(x + 10, y), cv::Point(x + 46, y), kEstimate, 1, cv::LINE_AA);
-  cv::circle(panel, cv::Point(x + 46, y), 4, kEstimate, 1, cv::LINE_AA);
+  cv::line(panel, cv::Point(x + 10, y), cv::Point(x + 36, y), kEstimate, 1, cv::LINE_AA);
+  cv::circle(panel, cv::Point(x + 36, y), 4, kEstimate, 1, cv::LINE_AA);
   row("robot's estimate");
   cv::circle(panel, cv::Point(sx, y), 4, kStart, cv::FILLED);
   row("robot's start");
@@ -343,7 +343,7 @@ cv::Mat DrawTrace(const Scenario& scenario, const std::vector<TraceFrame>& frame
   int detail_height = 0;
   if (detail) {
     detail_scale =
-        std::min({2.0 * pixels_per_m, width / act.Width(), 0.75 * max_side_px / act.Height()});
+        std::min({1.5 * pixels_per_m, width / act.Width(), 0.5 * max_side_px / act.Height()});
     detail_height = static_cast<int>(std::lround(act.Height() * detail_scale));
   } else {
     height = std::max(height, kMinHeight);

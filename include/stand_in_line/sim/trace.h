@@ -67,8 +67,8 @@ struct TraceLayout {
 // `title` is written at the top. The view fits the site (the map's known cells), the robot's
 // path, the service points and the people, with a margin; its scale is pixels_per_m, less for a
 // site larger than max_side_px (3/4 of it with a detail view) allows on its longer side; the
-// detail's scale is at most twice pixels_per_m. Throws std::invalid_argument for no
-// frames. `layout`, when given, receives where things went.
+// detail's scale is at most 1.5 pixels_per_m, its height at most max_side_px / 2. Throws
+// std::invalid_argument for no frames. `layout`, when given, receives where things went.
 cv::Mat DrawTrace(const Scenario& scenario, const std::vector<TraceFrame>& frames,
                   double robot_radius, const std::string& title, double pixels_per_m = 60.0,
                   int max_side_px = 1600, TraceLayout* layout = nullptr);
