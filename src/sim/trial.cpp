@@ -138,7 +138,7 @@ void Trial::End(bool success, const std::string& reason) {
   Log(std::string(success ? "success: " : "failure: ") + reason);
   judge_->Finish(*sim_, success, reason, state_);
   AddStateTime();
-  trace_.Record(*sim_, state_, true);
+  trace_.Record(*sim_, loop_->EstimateAt(sim_->Odometry()), state_, true);
 }
 
 bool Trial::Step() {
@@ -193,14 +193,15 @@ bool Trial::Step() {
   sim_->Step();
   std::vector<std::string> judged;
   const std::optional<std::string> failure =
-      judge_->Observe(sim_.get(), in_line, service_, loop_->EstimateAt(sim_->Odometry()), &judged);
+      judge_->Observe(sim_.get(), in_line, service_, loop_->EstimateAt(sim_->Odometry()),
+                      commands.velocity, &judged);
   for (const std::string& line : judged) Log(line);
   if (failure) {
     End(false, *failure);
     return false;
   }
   if (on_step) on_step(*this);
-  trace_.Record(*sim_, state_, false);
+  trace_.Record(*sim_, loop_->EstimateAt(sim_->Odometry()), state_, false);
 
   if (failed) {
     End(false, "the behaviour failed: " + reason);
