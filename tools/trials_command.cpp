@@ -44,8 +44,13 @@ people detection -> the stand-in-line behaviour (or the coffee errand) -> motion
 judged against the simulator's ground truth. Prints one line per trial and a summary, and
 writes JSON:
   {"scenario": ..., "trials": [{"seed", "success", "reason", "time_s", "collisions",
-    "line_cuts", "min_clearance_m", "spacing_error_m", ...}],
+    "robot_collisions", "person_collisions", "line_cuts", "min_clearance_m",
+    "min_clearance_others_m", "min_clearance_ahead_m", "spacing_error_m",
+    "localization_error_p95_m", "localization_error_at_counter_m", ...}],
    "summary": {"trials", "success_rate", "collisions", "line_cuts"}}
+(every key: sim::TrialResult, include/stand_in_line/sim/judge.h). A contact the robot makes
+while its base moves fails the trial; a person walking into the standing robot is counted
+(person_collisions) and logged, not a failure. The table's "coll" is both.
 With several scenarios, N trials of each, in the order given; each row starts with its
 scenario's file name (with its folder's name when two share one), the JSON has
 "scenarios": [...] and each trial its "scenario" and "label".
