@@ -76,3 +76,5 @@ navigator:
   blocked_lookahead_m: 0.8
   blocked_clearance_m: 0.05
   sonar_max_range_m: 6.4
+  map_explained_m: 0.2          # returns this near the map's walls are the map's (door jambs)
+  sonar_half_cone_rad: 0.2617993877991494  # half the 30 deg cone: an echo is explained anywhere on it

@@ -80,6 +80,19 @@ GridPlanner::GridPlanner(const OccupancyMap& map, GridPlannerOptions options)
     }
   }
   obstacles_ = cv::Mat::zeros(height_, width_, CV_8U);
+  cv::Mat open(height_ + 2, width_ + 2, CV_8U, cv::Scalar(0));
+  cv::Mat inner = open(cv::Rect(1, 1, width_, height_));
+  inner.setTo(255);
+  inner.setTo(0, static_blocked_);
+  cv::Mat distance;
+  cv::distanceTransform(open, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  static_distance_ = distance(cv::Rect(1, 1, width_, height_)).clone();
+}
+
+double GridPlanner::MapClearance(const Eigen::Vector2d& world) const {
+  int i = 0, j = 0;
+  if (!CellOf(world, &i, &j)) return 0.0;
+  return std::max(0.0, (static_distance_.at<float>(j, i) - 0.5) * resolution_);
 }
 
 bool GridPlanner::CellOf(const Eigen::Vector2d& world, int* i, int* j) const {

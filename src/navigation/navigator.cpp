@@ -38,6 +38,8 @@ NavigatorOptions NavigatorOptions::Load(OptionReader& reader) {
   reader.Get("blocked_lookahead_m", &o.blocked_lookahead_m);
   reader.Get("blocked_clearance_m", &o.blocked_clearance_m);
   reader.Get("sonar_max_range_m", &o.sonar_max_range_m);
+  reader.Get("map_explained_m", &o.map_explained_m);
+  reader.Get("sonar_half_cone_rad", &o.sonar_half_cone_rad);
   reader.Finish();
   o.Validate();
   return o;
@@ -52,6 +54,8 @@ void NavigatorOptions::Validate() const {
   RequireNonNegative(blocked_lookahead_m, kSection, "blocked_lookahead_m");
   RequireNonNegative(blocked_clearance_m, kSection, "blocked_clearance_m");
   RequirePositive(sonar_max_range_m, kSection, "sonar_max_range_m");
+  RequireInRange(map_explained_m, 0.0, 2.0, kSection, "map_explained_m");
+  RequireInRange(sonar_half_cone_rad, 0.0, 1.0, kSection, "sonar_half_cone_rad");
 }
 
 NavigationOptions NavigationOptions::Load(OptionReader& reader) {
@@ -107,8 +111,12 @@ void Navigator::Cancel() {
 std::vector<Eigen::Vector2d> Navigator::ReadingsInMap(const NavigatorInput& input,
                                                       double range) const {
   std::vector<Eigen::Vector2d> points;
+  const auto keep = [&](const Eigen::Vector2d& local) {
+    const Eigen::Vector2d p = TransformPoint(input.pose, local);
+    if (planner_.MapClearance(p) >= options_.map_explained_m) points.push_back(p);
+  };
   for (const Eigen::Vector2d& p : input.readings.laser) {
-    if (p.allFinite() && p.norm() <= range) points.push_back(TransformPoint(input.pose, p));
+    if (p.allFinite() && p.norm() <= range) keep(p);
   }
   // A sonar's echo may come from anywhere in its 30 deg cone, but is placed on its axis: a person
   // beside the path, echoing off-axis into the forward transducers, would be put on the path and
@@ -129,8 +137,16 @@ std::vector<Eigen::Vector2d> Navigator::ReadingsInMap(const NavigatorInput& inpu
         continue;
       }
     }
-    const Eigen::Vector2d p(s.range * std::cos(s.bearing), s.range * std::sin(s.bearing));
-    points.push_back(TransformPoint(input.pose, p));
+    // The echo came from somewhere on its cone's arc: when the map has a wall or a piece of
+    // furniture on that arc, the map explains it (a door jamb beside the way, not a person on it).
+    bool explained = false;
+    for (int a = -2; a <= 2 && !explained; ++a) {
+      const double b = s.bearing + a * 0.5 * options_.sonar_half_cone_rad;
+      const Eigen::Vector2d q =
+          TransformPoint(input.pose, {s.range * std::cos(b), s.range * std::sin(b)});
+      explained = planner_.MapClearance(q) < options_.map_explained_m;
+    }
+    if (!explained) keep({s.range * std::cos(s.bearing), s.range * std::sin(s.bearing)});
   }
   return points;
 }

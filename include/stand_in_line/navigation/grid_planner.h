@@ -89,6 +89,9 @@ class GridPlanner {
   bool Traversable(const Eigen::Vector2d& world);
   // [m] from a point to the nearest blocked cell (its edge); 0 on or outside blocked cells.
   double Clearance(const Eigen::Vector2d& world);
+  // [m] from a point to the nearest cell the map itself blocks (walls, furniture, unknown; no
+  // temporary obstacle): how well the map explains a range reading there.
+  double MapClearance(const Eigen::Vector2d& world) const;
   // Whether the polyline stays traversable (sampled every half cell), e.g. after new obstacles.
   bool PathClear(const std::vector<Eigen::Vector2d>& path, std::size_t from_segment = 0);
 
@@ -111,8 +114,9 @@ class GridPlanner {
   cv::Mat static_blocked_;  // CV_8U 1 = blocked by the map, row j, column i
   cv::Mat obstacles_;       // CV_8U 1 = blocked by a temporary obstacle
   int obstacle_cells_ = 0;
-  cv::Mat distance_;  // CV_32F [cells] from a cell centre to the nearest blocked cell centre
-  cv::Mat cost_;      // CV_32F step-cost factor >= 1, or -1 when not traversable
+  cv::Mat static_distance_;  // CV_32F [cells] to the nearest cell the map blocks
+  cv::Mat distance_;         // CV_32F [cells] from a cell centre to the nearest blocked cell centre
+  cv::Mat cost_;             // CV_32F step-cost factor >= 1, or -1 when not traversable
   bool dirty_ = true;
 };
 

@@ -48,6 +48,12 @@ struct NavigatorOptions {
   double blocked_lookahead_m = 0.8;
   double blocked_clearance_m = 0.05;
   double sonar_max_range_m = 6.4;  // [m] sonar readings at or beyond are "no echo"
+  // [m] a return this close to a wall or a piece of furniture of the map is the map's own (a door
+  // jamb, a table's edge), neither blocking the way nor marked for re-planning: the map already
+  // keeps the path off it, and marking it again narrows a 0.9-1.0 m doorway shut. Chosen: the
+  // localization error the robot keeps (~0.1 m) plus a cell or two.
+  double map_explained_m = 0.2;
+  double sonar_half_cone_rad = 0.2617993877991494;  // [rad] half the sonar's 30 deg cone
 
   static NavigatorOptions Load(OptionReader& reader);
   void Validate() const;
