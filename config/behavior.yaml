@@ -36,6 +36,7 @@ stand_in_line:
   timeouts:                     # [s] per state
     choose_line_s: 10
     approach_s: 120
+    approach_s_per_m: 10        # [s/m] more per metre to the view pose (planned detours)
     look_s: 5
     move_s: 60
     enter_s: 60

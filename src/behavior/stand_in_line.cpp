@@ -34,6 +34,7 @@ StandInLineTimeouts StandInLineTimeouts::Load(OptionReader& reader) {
   StandInLineTimeouts t;
   reader.Get("choose_line_s", &t.choose_line_s);
   reader.Get("approach_s", &t.approach_s);
+  reader.Get("approach_s_per_m", &t.approach_s_per_m);
   reader.Get("look_s", &t.look_s);
   reader.Get("move_s", &t.move_s);
   reader.Get("enter_s", &t.enter_s);
@@ -50,6 +51,7 @@ StandInLineTimeouts StandInLineTimeouts::Load(OptionReader& reader) {
 void StandInLineTimeouts::Validate() const {
   RequireFinitePositive(choose_line_s, kTimeouts, "choose_line_s");
   RequireFinitePositive(approach_s, kTimeouts, "approach_s");
+  RequireInRange(approach_s_per_m, 0.0, 600.0, kTimeouts, "approach_s_per_m");
   RequireFinitePositive(look_s, kTimeouts, "look_s");
   RequireFinitePositive(move_s, kTimeouts, "move_s");
   RequireFinitePositive(enter_s, kTimeouts, "enter_s");
@@ -233,7 +235,7 @@ double StandInLine::TimeoutOf(LineState state) const {
     case LineState::kChooseLine:
       return t.choose_line_s;
     case LineState::kApproach:
-      return t.approach_s;
+      return t.approach_s + approach_extra_s_;
     case LineState::kLook:
       return t.look_s;
     case LineState::kMoveDownLine:
@@ -263,6 +265,12 @@ StandInLineOutput StandInLine::Step(const StandInLineInput& in) {
     entered_ = in.time;
   }
   StandInLineOutput out;
+  if (state_ == LineState::kApproach && entered_ != approach_began_) {
+    approach_began_ = entered_;
+    const Pose2 view = ApproachPose();
+    approach_extra_s_ =
+        options_.timeouts.approach_s_per_m * std::hypot(view.x - in.robot.x, view.y - in.robot.y);
+  }
   const double limit = TimeoutOf(state_);
   if (limit > 0 && in.time - entered_ > limit) {
     Fail(in.time, std::string(ToString(state_)) + ": time-out after " + Fmt(limit, 0) +

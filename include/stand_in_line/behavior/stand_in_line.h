@@ -36,6 +36,10 @@ struct StandInLineTimeouts {
   // detection cycles (§4); 20 min in line is a long coffee queue.
   double choose_line_s = 10;
   double approach_s = 120;
+  // [s/m] the approach also gets this much per metre of the straight distance to its view pose
+  // when it begins: a planned approach from another room goes round walls and furniture.
+  // Chosen: twice the paper's 20 cm/s (5 s/m) for the detours.
+  double approach_s_per_m = 10;
   double look_s = 5;
   double move_s = 60;
   double enter_s = 60;
@@ -282,6 +286,8 @@ class StandInLine {
   std::vector<perception::DetectedPerson> line_;  // in line ahead of the robot, from the head
   social::LineResult last_;                       // the last line found
   Pose2 goal_;                                    // current motion goal
+  double approach_began_ = -1.0;  // [s] when the approach whose extra time is measured began
+  double approach_extra_s_ = 0;   // [s] the approach's time for its distance
   Eigen::Vector2d look_at_ = Eigen::Vector2d::Zero();
 
   // In line: where the people ahead stood when the robot joined, from the head (the route the
