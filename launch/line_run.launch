@@ -23,6 +23,8 @@
 
   <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen">
     <param name="package_root" value="$(find stand_in_line)"/>
+    <!-- The site's map: the behaviour's far or obstructed goals go to move_base (navigation). -->
+    <param name="site" value="$(arg scenario)"/>
   </node>
 
   <node pkg="stand_in_line" type="join_line" name="join_line" output="screen" required="true"

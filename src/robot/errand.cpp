@@ -6,8 +6,13 @@ namespace stand_in_line::robot {
 
 using behavior::CoffeeState;
 
-Errand::Errand(Kind kind, const RobotConfig& config, behavior::StandInLineTask task)
+Errand::Errand(Kind kind, const RobotConfig& config, behavior::StandInLineTask task,
+               const navigation::OccupancyMap* map)
     : kind_(kind), task_(std::move(task)) {
+  if (map != nullptr && config.loop.plan_short_goals) {
+    router_.emplace(*map, config.navigation.planner.robot_radius_m, config.loop.direct_goal_max_m,
+                    config.loop.handover_m);
+  }
   behavior::StandInLine line(config.line, social::LineModel(config.space, config.line_model),
                              task_);
   if (kind_ == Kind::kCoffee) {
@@ -19,6 +24,11 @@ Errand::Errand(Kind kind, const RobotConfig& config, behavior::StandInLineTask t
 
 bool Errand::AtLine() const { return !coffee_ || behavior::AtLine(coffee_->state()); }
 
+bool Errand::HoldsLocalization() const {
+  const behavior::LineState s = Line().state();
+  return AtLine() && s != behavior::LineState::kChooseLine && s != behavior::LineState::kApproach;
+}
+
 behavior::CoffeeCamera Errand::Camera() const {
   return coffee_ ? behavior::CameraFor(coffee_->state()) : behavior::CoffeeCamera::kStereo;
 }
@@ -26,6 +36,15 @@ behavior::CoffeeCamera Errand::Camera() const {
 const behavior::StandInLine& Errand::Line() const { return coffee_ ? coffee_->line() : *line_; }
 
 ErrandDecision Errand::Step(const ErrandInput& in) {
+  ErrandDecision d = Decide(in);
+  if (router_ && d.goal && !d.leg && !d.velocity) {
+    d.leg =
+        router_->Planned(in.sensing.robot, *d.goal, in.navigation_arrived, in.navigation_failed);
+  }
+  return d;
+}
+
+ErrandDecision Errand::Decide(const ErrandInput& in) {
   ErrandDecision d;
   if (line_) {
     behavior::StandInLineOutput out = line_->Step(in.sensing);

@@ -11,6 +11,39 @@ bool GoalMoved(const std::optional<Pose2>& current, const Pose2& goal) {
          std::abs(WrapAngle(current->yaw - goal.yaw)) > kGoalMovedRad;
 }
 
+namespace {
+
+navigation::GridPlannerOptions BodyOnly(double robot_radius_m) {
+  navigation::GridPlannerOptions o;
+  o.robot_radius_m = robot_radius_m;
+  o.inflation_margin_m = 0.0;
+  return o;
+}
+
+}  // namespace
+
+ShortGoalRouter::ShortGoalRouter(const navigation::OccupancyMap& map, double robot_radius_m,
+                                 double direct_max_m, double handover_m)
+    : planner_(map, BodyOnly(robot_radius_m)),
+      direct_max_m_(direct_max_m),
+      handover_m_(handover_m) {}
+
+bool ShortGoalRouter::StraightClear(const Pose2& from, const Pose2& to) {
+  return planner_.PathClear({{from.x, from.y}, {to.x, to.y}});
+}
+
+bool ShortGoalRouter::Planned(const Pose2& pose, const Pose2& goal, bool leg_arrived,
+                              bool leg_failed) {
+  const double distance = std::hypot(goal.x - pose.x, goal.y - pose.y);
+  if (GoalMoved(goal_, goal)) {
+    goal_ = goal;
+    planned_ = distance > handover_m_ && (distance > direct_max_m_ || !StraightClear(pose, goal));
+  } else if (planned_ && (leg_arrived || leg_failed || distance <= handover_m_)) {
+    planned_ = false;  // handed over for good: this goal is driven directly from here
+  }
+  return planned_;
+}
+
 Motion::Motion(const navigation::OccupancyMap& map, const navigation::NavigationOptions& navigation,
                navigation::GoToGoalOptions go_to_goal)
     : go_to_goal_(go_to_goal),

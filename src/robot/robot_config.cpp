@@ -17,6 +17,9 @@ RobotLoopOptions RobotLoopOptions::Load(OptionReader& reader) {
   reader.Get("turn_in_place_rad", &o.turn_in_place_rad);
   reader.Get("heading_gain", &o.heading_gain);
   reader.Get("distance_gain", &o.distance_gain);
+  reader.Get("plan_short_goals", &o.plan_short_goals);
+  reader.Get("direct_goal_max_m", &o.direct_goal_max_m);
+  reader.Get("handover_m", &o.handover_m);
   reader.Get("localization", &o.localization);
   reader.Get("initial_spread_m", &o.initial_spread_m);
   reader.Get("initial_spread_rad", &o.initial_spread_rad);
@@ -31,6 +34,8 @@ void RobotLoopOptions::Validate() const {
   RequireInRange(turn_in_place_rad, 0.0, M_PI, kSection, "turn_in_place_rad");
   RequirePositive(heading_gain, kSection, "heading_gain");
   RequirePositive(distance_gain, kSection, "distance_gain");
+  RequireInRange(direct_goal_max_m, 0.1, 50.0, kSection, "direct_goal_max_m");
+  RequireInRange(handover_m, 0.0, 5.0, kSection, "handover_m");
   if (localization != "mcl" && localization != "odometry") {
     throw OptionError(std::string(kSection) + ".localization: must be mcl or odometry, got '" +
                       localization + "'");

@@ -39,7 +39,7 @@ RobotLoop::RobotLoop(const RobotConfig& config, const navigation::OccupancyMap& 
           Eigen::Vector3d(config.loop.initial_spread_m, config.loop.initial_spread_m,
                           config.loop.initial_spread_rad)),
       detector_(config.perception),
-      errand_(kind, config, std::move(task)),
+      errand_(kind, config, std::move(task), &map),
       motion_(map, config.navigation, GoToGoalOptionsOf(config.loop)),
       base_control_(config.navigation.base_control) {
   localizer_.Initialize(start,
@@ -62,7 +62,7 @@ RobotLoop::Frame RobotLoop::Wants(double time) const {
 
 behavior::StandInLineInput RobotLoop::Sense(const RobotSensors& sensors, bool scripted,
                                             RobotCommands* commands, bool* cup_frame) {
-  localizer_.Update(sensors.odometry, &sensors.ranges, errand_.AtLine());
+  localizer_.Update(sensors.odometry, &sensors.ranges, errand_.HoldsLocalization());
   behavior::StandInLineInput in;
   in.time = sensors.time;
   in.robot = localizer_.Estimate();

@@ -189,12 +189,12 @@ bool BehaviorIo::Act(const std::optional<Pose2>& goal,
 
 void BehaviorIo::Stop() { cmd_pub_.publish(geometry_msgs::Twist()); }
 
-void BehaviorIo::SetPhase(bool at_line, bool perceive) {
-  if (at_line_ != at_line) {
+void BehaviorIo::SetPhase(bool hold_localization, bool perceive) {
+  if (at_line_ != hold_localization) {
     std_msgs::Bool b;
-    b.data = at_line;
+    b.data = hold_localization;
     hold_pub_.publish(b);
-    at_line_ = at_line;
+    at_line_ = hold_localization;
   }
   if (perceive_ != perceive) {
     std_msgs::Bool b;

@@ -85,11 +85,13 @@ void ExpectSame(const ErrandDecision& a, const ErrandDecision& b, size_t cycle) 
 
 template <typename Action>
 void Replay(const std::vector<Cycle>& cycles, const typename ErrandAction<Action>::Goal& goal,
-            const Pose2& start, const stand_in_line::robot::Site* site) {
+            const Pose2& start, const stand_in_line::robot::Site* site,
+            const stand_in_line::navigation::OccupancyMap* map) {
   ASSERT_GT(cycles.size(), 100u);
   const ErrandGoal read = ErrandAction<Action>::Read(goal, Pose2{}, start, site);
   const stand_in_line::robot::RobotConfig config = stand_in_line::robot::RobotConfig::Load(kSource);
-  stand_in_line::robot::Errand errand(ErrandAction<Action>::kKind, config, read.task);
+  // The node routes its short goals on the site's map, as the trial's loop does on the scenario's.
+  stand_in_line::robot::Errand errand(ErrandAction<Action>::kKind, config, read.task, map);
   int detections = 0;
   for (size_t i = 0; i < cycles.size(); ++i) {
     ErrandInput in = OverRos(cycles[i].in);
@@ -114,8 +116,9 @@ TEST(LoopAgreement, TheStandInLineNodeDecidesAsTheTrial) {
   const stand_in_line::sim::Scenario scenario =
       stand_in_line::sim::Scenario::Load(kSource + "/data/scenarios/straight_3.yaml");
   const std::vector<Cycle> cycles = RecordTrial("straight_3.yaml", 1);
-  Replay<stand_in_line::StandInLineAction>(
-      cycles, LineGoalOf(scenario.Site(), scenario.Lines().front()), scenario.robot_start, nullptr);
+  Replay<stand_in_line::StandInLineAction>(cycles,
+                                           LineGoalOf(scenario.Site(), scenario.Lines().front()),
+                                           scenario.robot_start, nullptr, &scenario.map);
 }
 
 TEST(LoopAgreement, TheCoffeeTaskNodeDecidesAsTheTrial) {
@@ -126,7 +129,7 @@ TEST(LoopAgreement, TheCoffeeTaskNodeDecidesAsTheTrial) {
   goal.deliver_to.header.frame_id = "map";
   goal.deliver_to.pose = ToRos(scenario.order_at);
   const stand_in_line::robot::Site site = scenario.Site();
-  Replay<stand_in_line::BuyCoffeeAction>(cycles, goal, scenario.robot_start, &site);
+  Replay<stand_in_line::BuyCoffeeAction>(cycles, goal, scenario.robot_start, &site, &site.map);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 
 #include "stand_in_line/behavior/coffee_task.h"
 #include "stand_in_line/behavior/stand_in_line.h"
+#include "stand_in_line/robot/motion.h"
 #include "stand_in_line/robot/robot_config.h"
 
 namespace stand_in_line::robot {
@@ -38,7 +39,9 @@ struct ErrandDecision {
   std::optional<Velocity> velocity;  // or a direct velocity (stop = zero)
   std::optional<behavior::PanTilt> pan_tilt;
   std::optional<std::string> speech;  // say this (once)
-  bool leg = false;    // `goal` is a navigation leg (plan and follow), not a short goal
+  // `goal` is a navigation leg (plan and follow): the errand's legs, and the short goals the
+  // ShortGoalRouter plans; else a short goal driven directly.
+  bool leg = false;
   std::string state;   // "in_line", or "stand_in_line/in_line" for the errand
   std::string why;     // why it is in that state (the line's reason while standing in line)
   std::string reason;  // the outcome's reason
@@ -57,8 +60,11 @@ struct ErrandDecision {
 class Errand {
  public:
   enum class Kind { kLine, kCoffee };
-  // Throws OptionError on bad options, std::invalid_argument on a bad task.
-  Errand(Kind kind, const RobotConfig& config, behavior::StandInLineTask task);
+  // Throws OptionError on bad options, std::invalid_argument on a bad task. With the site's `map`
+  // (and config.loop.plan_short_goals) the behaviours' short goals that need it are decided
+  // navigation legs (ShortGoalRouter, robot/motion.h); without, all are driven directly.
+  Errand(Kind kind, const RobotConfig& config, behavior::StandInLineTask task,
+         const navigation::OccupancyMap* map = nullptr);
 
   ErrandDecision Step(const ErrandInput& in);
 
@@ -66,16 +72,23 @@ class Errand {
   // At the line: the line task, or the errand from standing in line to thanking. Localization
   // holds and perception serves the line only then.
   bool AtLine() const;
+  // Whether localization holds (robot::Localizer: the estimate carried on by odometry): at the
+  // line, but not while the line behaviour chooses its line or approaches it — an approach may
+  // cross a building, and only the map, not people, is around it.
+  bool HoldsLocalization() const;
   // The camera the current state looks through.
   behavior::CoffeeCamera Camera() const;
   const behavior::StandInLine& Line() const;
   const behavior::StandInLineTask& Task() const { return task_; }
 
  private:
+  ErrandDecision Decide(const ErrandInput& in);  // the behaviour's decision, before routing
+
   Kind kind_;
   behavior::StandInLineTask task_;
   std::optional<behavior::StandInLine> line_;
   std::optional<behavior::CoffeeTask> coffee_;
+  std::optional<ShortGoalRouter> router_;
 };
 
 }  // namespace stand_in_line::robot

@@ -39,6 +39,34 @@ struct MotionOutput {
   std::vector<std::string> log;  // "navigation: planned 42.0 m to (x, y)", re-planned, failed
 };
 
+// Which short goals (the behaviours' goals that are not navigation legs: the view pose, places
+// down the line, the head, a server) are planned: a goal farther than `direct_max_m`, or one whose
+// straight way from the robot crosses what the map's walls and furniture leave the robot's body
+// (its radius, no margin), is driven as a navigation leg — planned, followed and re-planned round
+// the people the sensors see — until the robot is within `handover_m` of it or the leg arrived;
+// then the go-to-goal controller drives the last bit (the behaviour's tolerance is finer than the
+// navigator's). The choice is made once per goal (a goal that moved by kGoalMovedM/Rad is a new
+// one). The Errand applies it, so that the trials and the ROS behaviour nodes (which send a leg to
+// move_base) plan the same goals.
+class ShortGoalRouter {
+ public:
+  ShortGoalRouter(const navigation::OccupancyMap& map, double robot_radius_m, double direct_max_m,
+                  double handover_m);
+  // Whether `goal` is driven as a leg this cycle, from `pose` (map frame); `leg_arrived` /
+  // `leg_failed`: the leg driven last cycle reached its goal / was given up (then the goal is
+  // driven directly).
+  bool Planned(const Pose2& pose, const Pose2& goal, bool leg_arrived, bool leg_failed);
+  // Whether the straight way from `from` to `to` keeps the robot's body off the map's obstacles.
+  bool StraightClear(const Pose2& from, const Pose2& to);
+
+ private:
+  navigation::GridPlanner planner_;
+  double direct_max_m_;
+  double handover_m_;
+  std::optional<Pose2> goal_;
+  bool planned_ = false;
+};
+
 class Motion {
  public:
   // Throws OptionError for invalid options.

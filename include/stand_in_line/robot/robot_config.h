@@ -33,6 +33,18 @@ struct RobotLoopOptions {
   double turn_in_place_rad = 0.35;
   double heading_gain = 1.5;   // [1/s]
   double distance_gain = 0.8;  // [1/s]
+  // Which of the behaviours' short goals are planned (robot/motion.h, ShortGoalRouter): a goal
+  // farther than this [m], or one whose straight way the robot's body would not clear on the map
+  // (a wall, a table, a doorway's jamb), is driven as a navigation leg, planned round the map and
+  // round the people the sensors see; nearer ones with a clear way by the go-to-goal controller.
+  // Chosen: 1.5 m is two places down a line (0.75 m apart), so moving up and entering stay
+  // direct while the approach across a room is planned. plan_short_goals false drives them all
+  // directly (the paper's Xavier).
+  bool plan_short_goals = true;
+  double direct_goal_max_m = 1.5;
+  // [m] a planned short goal is handed to the go-to-goal controller for its last this much (the
+  // navigator's arrival tolerance is coarser than the behaviour's) or when the leg arrived.
+  double handover_m = 0.3;
   // Where the robot believes it is: "mcl" (navigation::ParticleFilter on odometry, laser and
   // sonar against the map) or "odometry" (dead reckoning).
   std::string localization = "mcl";

@@ -87,7 +87,7 @@ class BehaviorIo {
            bool drive = true);
   void Stop();
   // navigation/hold_localization and stereo/enable (published when they change).
-  void SetPhase(bool at_line, bool perceive);
+  void SetPhase(bool hold_localization, bool perceive);
   // line_state and line_markers from the behaviour's line (`people` ahead of the robot, from
   // the head, map frame) at `service`; robot_place: people ahead, -1 = not in line; `server`:
   // the server of a line that feeds several that the robot goes to (robot_server, -1 = none).

@@ -17,7 +17,8 @@
 //               "stand_in_line/in_line"), detail (the state's reason), when the state changes
 //     its legs (navigate to the counter and back) go to the move_base action (the navigation
 //     node): SUCCEEDED = arrived, ABORTED/REJECTED/LOST = navigation failed; while a leg runs
-//     this node sends no cmd_vel. The counters come from the site (~site).
+//     this node sends no cmd_vel. The counters come from the site (~site). Both nodes send the
+//     short goals robot::Errand routes (robot/motion.h) to move_base the same way.
 // Both: a goal with a non-finite value or an unknown frame is rejected with the reason in the
 // result (and one logged line); a new goal preempts the active one; a cancel stops the robot;
 // the result's success and reason say how it ended.
@@ -31,10 +32,13 @@
 //   ~package_root  the package folder (default: found above the working directory): the robot's
 //                  configuration (robot::RobotConfig: config/robot.yaml, behavior.yaml, ...)
 //   ~rate_hz       behaviour cycles per second of ROS time (default 10: the trials' 0.1 s)
-//   ~site          coffee_task only (required): the site file (robot/site.h) whose points of
-//                  service are the counters, or a simulator scenario (its site is used)
-//   ~move_base_wait_s  coffee_task only: [s] wait for the move_base server at each leg before
-//                  failing (default 30)
+//   ~site          the site file (robot/site.h), or a simulator scenario (its site is used):
+//                  coffee_task (required): its points of service are the counters; both: its map
+//                  routes the behaviour's short goals (robot::ShortGoalRouter: a far one, or one
+//                  whose straight way a wall or table blocks, goes to move_base as a leg). Without
+//                  it stand_in_line drives every goal directly
+//   ~move_base_wait_s  with ~site: [s] wait for the move_base server at each leg before failing
+//                  (default 30)
 //   and BehaviorIo's: ~map_frame, ~base_frame, ~sonar_count, ~pan_joint, ~tilt_joint
 
 #include <cmath>
@@ -176,15 +180,17 @@ ErrandNode<Action>::ErrandNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   if (!(rate > 0.0 && rate <= 100.0)) {
     throw stand_in_line::OptionError(private_nh.resolveName("rate_hz") + ": must be in (0, 100]");
   }
-  if constexpr (kCoffee) {
-    const auto site = params.Require<std::string>("site");
+  // The site: the coffee errand's counters; for both, the map its short goals are routed on.
+  const auto site = kCoffee ? params.Require<std::string>("site")
+                            : params.Get<std::string>("site", std::string());
+  if (!site.empty()) {
     site_ = stand_in_line::robot::Site::FromScenarioFile(site);
     if (site_->Lines().empty()) throw stand_in_line::OptionError(site + ": no line to stand in");
     move_base_wait_s_ = params.Get("move_base_wait_s", move_base_wait_s_);
   }
   io_ = std::make_unique<BehaviorIo>(nh, &params, IoOptionsOf(config_, kCoffee));
   params.Finish();
-  if constexpr (kCoffee) move_base_ = std::make_unique<MoveBase>(nh, "move_base", true);
+  if (site_) move_base_ = std::make_unique<MoveBase>(nh, "move_base", true);
   server_ = std::make_unique<Server>(
       nh, Traits::kAction, [this](GoalHandle g) { OnGoal(std::move(g)); },
       [this](GoalHandle g) { OnCancel(std::move(g)); }, false);
@@ -221,7 +227,7 @@ void ErrandNode<Action>::OnGoal(GoalHandle goal) {
     const stand_in_line::Pose2 robot = FromRos(io_->tf().lookupTransform(
         io_->map_frame(), io_->base_frame(), ros::Time(0), ros::Duration(2.0)));
     read = Traits::Read(g, frame_in_map, robot, site_ ? &*site_ : nullptr);
-    errand_.emplace(Traits::kKind, config_, read.task);
+    errand_.emplace(Traits::kKind, config_, read.task, site_ ? &site_->map : nullptr);
   } catch (const tf2::TransformException& e) {
     reject("no transform from '" + frame + "' to '" + io_->map_frame() + "': " + e.what());
     return;
@@ -287,6 +293,7 @@ void ErrandNode<Action>::CancelLeg() {
 template <typename Action>
 bool ErrandNode<Action>::SendLeg(const stand_in_line::Pose2& goal) {
   if (!stand_in_line::robot::GoalMoved(leg_, goal)) return true;
+  if (!move_base_) return false;  // no site, no legs (the errand then plans none)
   if (!move_base_->isServerConnected() &&
       !move_base_->waitForServer(ros::Duration(move_base_wait_s_))) {
     ROS_ERROR("%s: no move_base action server after %.0f s", Traits::kNode, move_base_wait_s_);
@@ -330,7 +337,7 @@ void ErrandNode<Action>::OnTimer(const ros::TimerEvent& /*event*/) {
     io_->Stop();
     return;
   }
-  io_->SetPhase(errand_->AtLine(),
+  io_->SetPhase(errand_->HoldsLocalization(),
                 errand_->Camera() == stand_in_line::behavior::CoffeeCamera::kStereo);
   const stand_in_line::behavior::ServicePoint& service = errand_->Task().services.at(service_);
   // A line that feeds several servers: which of the chosen line's are free (servers_free).
