@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -124,6 +125,26 @@ TEST_F(ScenarioCommand, GeneratedBatchRowsRerunAlone) {
     after += e.path().filename().string().rfind("sil-generated-", 0) == 0 ? 1 : 0;
   }
   EXPECT_EQ(after, before);
+}
+
+// The fixed subset of the generated benchmark (bench/generated.md): seeds 1-5 of each task. Every
+// trial runs to a judged end, and no fewer succeed than when last measured (the floor rises as
+// the robot improves; the benchmark document says by how much).
+TEST_F(ScenarioCommand, GeneratedSubsetMeetsItsFloor) {
+  for (const auto& [task, floor] : {std::pair<std::string, int>{"line", 1}, {"coffee", 1}}) {
+    const auto run = RunSil("trials --generate 5 --seed 1 --task " + task + " --jobs 2 --root " +
+                            kSource + " --json " + Path(task + ".json"));
+    ASSERT_TRUE(run.code == 0 || run.code == 3) << task << ": " << run.err;
+    const nlohmann::json j = nlohmann::json::parse(ReadAll(Path(task + ".json")));
+    ASSERT_EQ(j["trials"].size(), 5U);
+    int succeeded = 0;
+    for (const auto& t : j["trials"]) {
+      EXPECT_EQ(t["reason"].get<std::string>().rfind("error", 0), std::string::npos)
+          << t["label"] << ": " << t["reason"];
+      succeeded += t["success"].get<bool>() ? 1 : 0;
+    }
+    EXPECT_GE(succeeded, floor) << task << ":\n" << run.out;
+  }
 }
 
 }  // namespace
