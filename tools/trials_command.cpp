@@ -1,9 +1,8 @@
 // sil trials: headless trials of standing in line (and the coffee errand) in the simulator.
 
-#include <stdlib.h>  // mkdtemp
-
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>  // mkdtemp (POSIX)
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -144,7 +143,7 @@ void GenerateBatch(const ArgParser& parser, GeneratedBatch* out) {
     dir = *out;
   } else {
     std::string name = (fs::temp_directory_path() / "sil-generated-XXXXXX").string();
-    if (mkdtemp(name.data()) == nullptr) throw std::runtime_error(name + ": cannot create");
+    if (::mkdtemp(name.data()) == nullptr) throw std::runtime_error(name + ": cannot create");
     dir = name;
     batch.temporary = dir;
   }

@@ -341,7 +341,7 @@ std::optional<Draft> DrawCanonical(Rng& rng, Task task) {
     const auto door = [&](const Vector2d& c, const Side& s, double width,
                           const std::string& between) {
       d.doors.push_back(Local(c, s, -width / 2, width / 2, -0.05, kWall + 0.05));
-      d.door_inside.push_back(c - 0.5 * s.n);
+      d.door_inside.emplace_back(c - 0.5 * s.n);
       d.door_axis.push_back(s.n);
       d.door_between.push_back(between);
     };
@@ -788,7 +788,7 @@ std::string Unreachable(const Scenario& scenario, const navigation::GridPlannerO
   const auto person = [&](const Vector2d& c) {
     marks.push_back(c);
     for (int k = 0; k < 12 && ring > 0; ++k) {
-      marks.push_back(c + ring * Vector2d(std::cos(k * M_PI / 6), std::sin(k * M_PI / 6)));
+      marks.emplace_back(c + ring * Vector2d(std::cos(k * M_PI / 6), std::sin(k * M_PI / 6)));
     }
   };
   for (const int i : scenario.Lines()) {
