@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
@@ -206,6 +207,26 @@ CameraInfo StereoCalibration::RightInfo() const {
   info.K[2] = cxr;
   info.P = {fx, 0, cxr, -fx * baseline, 0, fy, cy, 0, 0, 0, 1, 0};
   return info;
+}
+
+void CheckMount(const CameraMount& mount) {
+  const auto refuse = [](const char* field, double value, const char* range) {
+    std::ostringstream text;
+    text << "camera mount " << field << " = " << value << " is not " << range;
+    throw std::invalid_argument(text.str());
+  };
+  if (!(std::isfinite(mount.height_m) && mount.height_m > 0.0 && mount.height_m <= 10.0)) {
+    refuse("height_m", mount.height_m, "a height in (0, 10] m");
+  }
+  if (!(std::isfinite(mount.pan_rad) && std::abs(mount.pan_rad) <= 2.0 * M_PI)) {
+    refuse("pan_rad", mount.pan_rad, "a finite angle within +-2 pi rad");
+  }
+  if (!(std::isfinite(mount.tilt_rad) && std::abs(mount.tilt_rad) < M_PI / 2.0)) {
+    refuse("tilt_rad", mount.tilt_rad, "a finite angle strictly within +-pi/2 rad");
+  }
+  if (!(std::isfinite(mount.roll_rad) && std::abs(mount.roll_rad) < M_PI / 2.0)) {
+    refuse("roll_rad", mount.roll_rad, "a finite angle strictly within +-pi/2 rad");
+  }
 }
 
 }  // namespace stand_in_line::perception

@@ -126,6 +126,11 @@ DistanceMap Fill(const DistanceMapOptions& o, const PinholeCamera& camera, const
       // 4.5 m turns into a lattice of isolated cells).
       const double half_foot = 0.5 * z * pixel_cells;  // [cells]
       const auto f = static_cast<float>(forward);
+      // Outside the grid (or not a number): no cell; checked before any cast to int.
+      if (!(rf + half_foot >= 0.0 && cf + half_foot >= 0.0 && rf - half_foot < map.rows &&
+            cf - half_foot < map.cols && half_foot < map.rows + map.cols)) {
+        continue;
+      }
       if (half_foot <= 0.5) {  // within one cell: the cell of its centre
         if (rf < 0.0 || cf < 0.0) continue;
         const int r = static_cast<int>(rf);
@@ -156,6 +161,7 @@ std::string SizeText(int cols, int rows) {
 DistanceMap DistanceMapBuilder::Build(const cv::Mat& disparity,
                                       const StereoCalibration& calibration,
                                       const CameraMount& mount) const {
+  CheckMount(mount);
   if (disparity.empty()) throw std::invalid_argument("disparity image is empty");
   if (disparity.type() != CV_16SC1 && disparity.type() != CV_32FC1 &&
       disparity.type() != CV_16UC1) {
@@ -193,6 +199,7 @@ DistanceMap DistanceMapBuilder::Build(const cv::Mat& disparity,
 
 DistanceMap DistanceMapBuilder::BuildFromDepth(const cv::Mat& depth, const PinholeCamera& camera,
                                                const CameraMount& mount) const {
+  CheckMount(mount);
   if (depth.empty()) throw std::invalid_argument("depth image is empty");
   if (depth.type() != CV_16UC1 && depth.type() != CV_32FC1) {
     throw std::invalid_argument(

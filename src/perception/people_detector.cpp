@@ -75,6 +75,7 @@ PeopleDetector::PeopleDetector(PerceptionOptions options, std::function<double()
 DetectionResult PeopleDetector::Detect(const cv::Mat& left, const cv::Mat& right,
                                        const StereoCalibration& calibration,
                                        const CameraMount& mount) const {
+  CheckMount(mount);  // before the stereo matching, the costly part
   if (left.cols != calibration.width || left.rows != calibration.height) {
     throw std::invalid_argument("left image is " + std::to_string(left.cols) + "x" +
                                 std::to_string(left.rows) + ", the calibration says " +
@@ -116,6 +117,7 @@ DetectionResult PeopleDetector::DetectFromDepth(const cv::Mat& depth, const Pinh
 void PeopleDetector::Run(DetectionResult* result, const CameraMount& mount,
                          const std::function<std::optional<FloorFit>()>& fit_floor,
                          const std::function<DistanceMap(const CameraMount&)>& build_map) const {
+  CheckMount(mount);
   auto& timing = result->timing;
   double t = Now();
   const auto lap = [&](const char* stage) {

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 namespace stand_in_line::perception {
 namespace {
@@ -181,6 +183,53 @@ TEST(DistanceMap, RollTurnsTheImageBackLevel) {
       EXPECT_NEAR(q.z(), 1.0, 0.03);
     }
   }
+}
+
+// A mount the grid cannot be built for is an error naming the field, never an out-of-bounds
+// cell: a NaN tilt once indexed the grid with INT_MIN.
+TEST(DistanceMap, RefusesAMountThatIsNotFiniteOrOutOfRange) {
+  const auto calib = Calib();
+  const cv::Mat disparity(240, 320, CV_16SC1, cv::Scalar(20 * 16));
+  const cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(2.0F));
+  const DistanceMapBuilder builder({});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    const char* field;
+    double CameraMount::*member;
+    double value;
+  };
+  const std::vector<Case> cases = {
+      {"tilt_rad", &CameraMount::tilt_rad, nan},  {"tilt_rad", &CameraMount::tilt_rad, inf},
+      {"tilt_rad", &CameraMount::tilt_rad, -inf}, {"tilt_rad", &CameraMount::tilt_rad, M_PI / 2},
+      {"tilt_rad", &CameraMount::tilt_rad, -2.0}, {"pan_rad", &CameraMount::pan_rad, nan},
+      {"pan_rad", &CameraMount::pan_rad, inf},    {"pan_rad", &CameraMount::pan_rad, 1e300},
+      {"roll_rad", &CameraMount::roll_rad, nan},  {"roll_rad", &CameraMount::roll_rad, 3.0},
+      {"height_m", &CameraMount::height_m, nan},  {"height_m", &CameraMount::height_m, 0.0},
+      {"height_m", &CameraMount::height_m, -1.0}, {"height_m", &CameraMount::height_m, 1e9},
+  };
+  for (const Case& c : cases) {
+    CameraMount mount;
+    mount.*c.member = c.value;
+    SCOPED_TRACE(std::string(c.field) + " = " + std::to_string(c.value));
+    for (int input = 0; input < 2; ++input) {
+      try {
+        if (input == 0) {
+          builder.Build(disparity, calib, mount);
+        } else {
+          builder.BuildFromDepth(depth, calib.Left(), mount);
+        }
+        ADD_FAILURE() << "accepted";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(c.field), std::string::npos) << e.what();
+      }
+    }
+  }
+  // Within range, the extremes of the head's joints build as before.
+  CameraMount mount;
+  mount.tilt_rad = 0.82;
+  mount.pan_rad = -2.775;
+  EXPECT_NO_THROW(builder.Build(disparity, calib, mount));
 }
 
 TEST(DistanceMapOptions, ValidationNamesTheKey) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 namespace stand_in_line::perception {
@@ -69,6 +70,15 @@ TEST(PeopleDetector, EmptySceneGivesNoPeopleAndStageTimings) {
   EXPECT_NEAR(result.timing.front().second, 1.0, 1e-9);  // one tick of the injected clock
   const cv::Mat wrong(100, 100, CV_8UC1, cv::Scalar(0));
   EXPECT_THROW(detector.Detect(wrong, wrong, c, CameraMount{}), std::invalid_argument);
+  // A mount that is not one (a NaN tilt from a bad joint_states) is refused by every entry.
+  CameraMount bad;
+  bad.tilt_rad = std::nan("");
+  const cv::Mat grey(240, 320, CV_8UC1, cv::Scalar(0));
+  EXPECT_THROW(detector.Detect(grey, grey, c, bad), std::invalid_argument);
+  EXPECT_THROW(detector.DetectFromDisparity(nothing, c, bad), std::invalid_argument);
+  EXPECT_THROW(
+      detector.DetectFromDepth(cv::Mat(240, 320, CV_32FC1, cv::Scalar(2.0F)), c.Left(), bad),
+      std::invalid_argument);
 }
 
 }  // namespace

@@ -81,4 +81,11 @@ struct CameraMount {
   double roll_rad = 0.0;
 };
 
+// The mounts the distance map can be built for: a finite height in (0, 10] m, a finite pan within
+// +-2 pi, and a tilt and a roll strictly within +-pi/2 (a camera looking straight down or up has
+// no forward direction in the level view frame). Throws std::invalid_argument naming the field
+// and its value otherwise; every entry point that is handed a mount (DistanceMapBuilder,
+// PeopleDetector) checks it, so that a NaN angle is an error, not an out-of-bounds cell.
+void CheckMount(const CameraMount& mount);
+
 }  // namespace stand_in_line::perception
