@@ -9,3 +9,4 @@ robot:
   localization: mcl           # mcl (particle filter, config/navigation.yaml) | odometry
   initial_spread_m: 0.10      # the filter starts spread around the known start pose
   initial_spread_rad: 0.05
+  sensing_timeout_s: 10.0     # no robot pose this long ends the errand failed

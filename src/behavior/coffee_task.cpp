@@ -230,6 +230,25 @@ CoffeeTaskOutput CoffeeTask::Step(const CoffeeTaskInput& in) {
   return out;
 }
 
+bool CoffeeTask::TimeOut(double time, const std::string& cause) {
+  if (!started_) {
+    started_ = true;
+    entered_ = time;
+  }
+  const double limit = TimeoutOf(state_);
+  if (limit > 0 && time - entered_ > limit) {
+    Enter(CoffeeState::kFailed, time,
+          std::string(ToString(state_)) + ": time-out after " + Fmt(limit, 0) +
+              " s (while: " + cause + ")");
+    return true;
+  }
+  if (state_ == CoffeeState::kStandInLine && line_.TimeOut(time, cause)) {
+    Enter(CoffeeState::kFailed, time, "stand_in_line failed: " + line_.reason());
+    return true;
+  }
+  return false;
+}
+
 void CoffeeTask::Enter(CoffeeState state, double time, std::string reason) {
   state_ = state;
   entered_ = time;

@@ -284,6 +284,18 @@ StandInLineOutput StandInLine::Step(const StandInLineInput& in) {
   return out;
 }
 
+bool StandInLine::TimeOut(double time, const std::string& cause) {
+  if (!started_) {
+    started_ = true;
+    entered_ = time;
+  }
+  const double limit = TimeoutOf(state_);
+  if (!(limit > 0 && time - entered_ > limit)) return false;
+  Fail(time, std::string(ToString(state_)) + ": time-out after " + Fmt(limit, 0) +
+                 " s (while: " + cause + ")");
+  return true;
+}
+
 void StandInLine::Enter(LineState state, double time, std::string reason) {
   state_ = state;
   entered_ = time;

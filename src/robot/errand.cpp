@@ -1,13 +1,16 @@
 #include "stand_in_line/robot/errand.h"
 
+#include <string>
 #include <utility>
+
+#include "stand_in_line/common/format.h"
 
 namespace stand_in_line::robot {
 
 using behavior::CoffeeState;
 
 Errand::Errand(Kind kind, const RobotConfig& config, behavior::StandInLineTask task)
-    : kind_(kind), task_(std::move(task)) {
+    : kind_(kind), task_(std::move(task)), sensing_timeout_s_(config.loop.sensing_timeout_s) {
   behavior::StandInLine line(config.line, social::LineModel(config.space, config.line_model),
                              task_);
   if (kind_ == Kind::kCoffee) {
@@ -25,7 +28,48 @@ behavior::CoffeeCamera Errand::Camera() const {
 
 const behavior::StandInLine& Errand::Line() const { return coffee_ ? coffee_->line() : *line_; }
 
+ErrandDecision Errand::StepUnsensed(double time, const std::string& missing,
+                                    const std::string& hint) {
+  if (!unsensed_since_) unsensed_since_ = time;
+  ErrandDecision d;
+  d.velocity = Velocity{};  // no pose, no motion
+  const bool timed_out = coffee_ ? coffee_->TimeOut(time, missing) : line_->TimeOut(time, missing);
+  if (coffee_) {
+    const CoffeeState cs = coffee_->state();
+    d.state = behavior::ToString(cs);
+    d.coffee_state = cs;
+    if (cs == CoffeeState::kStandInLine) {
+      d.state += std::string("/") + behavior::ToString(coffee_->line().state());
+      d.line_state = coffee_->line().state();
+    }
+    d.table_step = behavior::TableStep(cs, d.line_state);
+  } else {
+    d.state = behavior::ToString(line_->state());
+    d.line_state = line_->state();
+  }
+  d.why = missing;
+  d.reason = missing;
+  if (timed_out) {
+    d.reason = coffee_ ? coffee_->reason() : line_->reason();
+    d.failed = true;
+  } else if (lost_ || time - *unsensed_since_ >= sensing_timeout_s_) {
+    if (!lost_) {
+      lost_ = missing + " for " + FormatFixed(sensing_timeout_s_, 0) + " s" +
+              (hint.empty() ? "" : ": " + hint);
+    }
+    d.reason = *lost_;
+    d.failed = true;
+  }
+  return d;
+}
+
 ErrandDecision Errand::Step(const ErrandInput& in) {
+  unsensed_since_.reset();
+  if (lost_) {  // ended for lack of sensing: stays ended
+    ErrandDecision d = StepUnsensed(in.sensing.time, *lost_);
+    d.why = d.reason = *lost_;
+    return d;
+  }
   ErrandDecision d;
   if (line_) {
     behavior::StandInLineOutput out = line_->Step(in.sensing);

@@ -20,6 +20,7 @@ RobotLoopOptions RobotLoopOptions::Load(OptionReader& reader) {
   reader.Get("localization", &o.localization);
   reader.Get("initial_spread_m", &o.initial_spread_m);
   reader.Get("initial_spread_rad", &o.initial_spread_rad);
+  reader.Get("sensing_timeout_s", &o.sensing_timeout_s);
   reader.Finish();
   o.Validate();
   return o;
@@ -37,6 +38,7 @@ void RobotLoopOptions::Validate() const {
   }
   RequireNonNegative(initial_spread_m, kSection, "initial_spread_m");
   RequireNonNegative(initial_spread_rad, kSection, "initial_spread_rad");
+  RequireInRange(sensing_timeout_s, 0.1, 3600.0, kSection, "sensing_timeout_s");
 }
 
 navigation::GoToGoalOptions GoToGoalOptionsOf(const RobotLoopOptions& loop) {

@@ -86,5 +86,69 @@ TEST(Errand, TheCoffeeErrandNavigatesALegAwayFromTheLineAndSeesNobodyThere) {
   EXPECT_EQ(d.table_step, 3);
 }
 
+// Sensing lost (no robot pose): the robot stops, the errand names what is missing, and it ends
+// failed after the loop's sensing_timeout_s instead of waiting for ever; a pose that returns in
+// time resumes it where it was.
+TEST(Errand, WithoutARobotPoseTheErrandStopsAndEndsAfterTheSensingTimeout) {
+  const double timeout = Config().loop.sensing_timeout_s;
+  Errand errand(Errand::Kind::kCoffee, Config(), Kiosk());
+  ErrandInput in = At(0.0, {4.0, 16.5, 0.0});
+  in.order = behavior::Order{{4.0, 16.5, 0.0}, "coffee"};
+  ASSERT_EQ(errand.Step(in).state, "navigate_to_counter");
+  // A short loss: stopped, not failed; the errand resumes.
+  ErrandDecision d = errand.StepUnsensed(1.0, "no robot pose", "is navigation running?");
+  EXPECT_FALSE(d.failed);
+  ASSERT_TRUE(d.velocity.has_value());
+  EXPECT_EQ(d.velocity->v, 0.0);
+  EXPECT_EQ(d.state, "navigate_to_counter");
+  EXPECT_EQ(d.why, "no robot pose");
+  d = errand.Step(At(1.0 + 0.5 * timeout, {4.0, 16.5, 0.0}));
+  EXPECT_EQ(d.state, "navigate_to_counter");
+  EXPECT_FALSE(d.failed);
+  // A long one ends it, naming the missing piece; it stays ended.
+  const double lost = 2.0 + 0.5 * timeout;
+  for (double t = lost; t < lost + timeout - 0.05; t += 0.1) {
+    ASSERT_FALSE(errand.StepUnsensed(t, "no robot pose", "is navigation running?").failed) << t;
+  }
+  d = errand.StepUnsensed(lost + timeout, "no robot pose", "is navigation running?");
+  EXPECT_TRUE(d.failed);
+  EXPECT_EQ(d.reason, "no robot pose for " + std::to_string(static_cast<int>(timeout)) +
+                          " s: is navigation running?");
+  EXPECT_TRUE(errand.Step(At(lost + timeout + 1.0, {4.0, 16.5, 0.0})).failed);
+}
+
+// The behaviour's own time-outs run while sensing fails: a state whose time-out is shorter than
+// the sensing time-out ends the line task with that state's time-out, naming the cause.
+TEST(Errand, TheStatesTimeOutRunsWithoutSensing) {
+  RobotConfig config = Config();
+  config.loop.sensing_timeout_s = 1000.0;
+  config.line.timeouts.approach_s = 3.0;
+  Errand errand(Errand::Kind::kLine, config, Kiosk());
+  ASSERT_EQ(errand.Step(At(0.0, {31.0, 6.2, 0.0})).state, "approach");
+  ErrandDecision d;
+  for (double t = 0.1; t <= 3.0; t += 0.1) {
+    d = errand.StepUnsensed(t, "no robot pose (map -> base_link)");
+    ASSERT_FALSE(d.failed) << t;
+  }
+  d = errand.StepUnsensed(3.2, "no robot pose (map -> base_link)");
+  EXPECT_TRUE(d.failed);
+  EXPECT_NE(d.reason.find("approach: time-out after 3 s"), std::string::npos) << d.reason;
+  EXPECT_NE(d.reason.find("no robot pose (map -> base_link)"), std::string::npos) << d.reason;
+  // The coffee errand's inner line states too.
+  RobotConfig coffee = Config();
+  coffee.loop.sensing_timeout_s = 1000.0;
+  coffee.coffee.timeouts.navigate_to_counter_s = 2.0;
+  Errand errand2(Errand::Kind::kCoffee, coffee, Kiosk());
+  ErrandInput in = At(0.0, {4.0, 16.5, 0.0});
+  in.order = behavior::Order{{4.0, 16.5, 0.0}, "coffee"};
+  errand2.Step(in);
+  EXPECT_FALSE(errand2.StepUnsensed(1.9, "no robot pose").failed);
+  d = errand2.StepUnsensed(2.1, "no robot pose");
+  EXPECT_TRUE(d.failed);
+  EXPECT_NE(d.reason.find("navigate_to_counter: time-out after 2 s (while: no robot pose)"),
+            std::string::npos)
+      << d.reason;
+}
+
 }  // namespace
 }  // namespace stand_in_line::robot

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -81,6 +82,69 @@ TEST(Localizer, AnInitialPoseWhileHeldMovesTheAnchor) {
   l.Update({1.0, 0.0, 0.0}, nullptr, true);  // forward is west now
   EXPECT_NEAR(l.Estimate().x, 19.0, 1e-12);
   EXPECT_NEAR(l.Estimate().y, 5.0, 1e-12);
+}
+
+// One corrupt reading (x = 1e300) is refused; the estimate stays finite and where it was, and the
+// odometry that follows moves it on.
+TEST(OdometryGate, RefusesWhatTheBaseCannotDoAndKeepsTheEstimate) {
+  OdometryGate gate;
+  Localizer l(Foyer(), FewParticles(), true, kSpread);
+  l.Initialize({31.0, 6.2, 0.0}, kSpread);
+  std::string why;
+  const auto feed = [&](const Pose2& odometry, double t) {
+    const OdometryGate::Verdict v = gate.Check(odometry, t, &why);
+    if (v == OdometryGate::Verdict::kReanchor) l.Reanchor(odometry);
+    if (v != OdometryGate::Verdict::kRefuse) l.Update(odometry, nullptr, false);
+    return v;
+  };
+  EXPECT_EQ(feed({0.0, 0.0, 0.0}, 0.0), OdometryGate::Verdict::kAccept);
+  EXPECT_EQ(feed({0.02, 0.0, 0.0}, 0.1), OdometryGate::Verdict::kAccept);
+  const double nan = std::nan("");
+  const std::vector<Pose2> bad = {{1e300, 0.0, 0.0}, {0.0, -1e300, 0.0}, {nan, 0.0, 0.0},
+                                  {0.0, 0.0, nan},   {5.0, 0.0, 0.0},    {0.02, 0.0, 2.0},
+                                  {0.02, 0.5, 0.0}};
+  for (const Pose2& p : bad) {
+    EXPECT_EQ(feed(p, 0.2), OdometryGate::Verdict::kRefuse) << p.x << " " << p.y << " " << p.yaw;
+    EXPECT_FALSE(why.empty());
+  }
+  EXPECT_EQ(gate.Check({0.0, 0.0, 0.0}, nan, &why), OdometryGate::Verdict::kRefuse);
+  EXPECT_TRUE(std::isfinite(l.Estimate().x));
+  EXPECT_NEAR(l.Estimate().x, 31.02, 0.15);
+  // What the base can do in the time between two readings is taken (1 m/s here).
+  EXPECT_EQ(feed({0.52, 0.0, 0.0}, 0.7), OdometryGate::Verdict::kAccept);
+  EXPECT_NEAR(l.Estimate().x, 31.52, 0.15);
+  // The refused readings did not count as where the base was.
+  EXPECT_EQ(feed({0.55, 0.0, 0.05}, 0.8), OdometryGate::Verdict::kAccept);
+}
+
+// An odometry source that restarts at another origin and stays there is taken, after
+// reanchor_after readings, as a reset: the estimate does not move with the jump.
+TEST(OdometryGate, ARestartedSourceIsReanchoredWithoutMovingTheEstimate) {
+  OdometryGateOptions o;
+  o.reanchor_after = 5;
+  OdometryGate gate(o);
+  Localizer l(Foyer(), FewParticles(), true, kSpread);
+  l.Initialize({31.0, 6.2, 0.0}, kSpread);
+  std::string why;
+  ASSERT_EQ(gate.Check({10.0, 10.0, 0.0}, 0.0, &why), OdometryGate::Verdict::kAccept);
+  l.Update({10.0, 10.0, 0.0}, nullptr, false);
+  for (int k = 1; k < 5; ++k) {
+    EXPECT_EQ(gate.Check({0.0, 0.0, 0.0}, 0.1 * k, &why), OdometryGate::Verdict::kRefuse);
+  }
+  ASSERT_EQ(gate.Check({0.0, 0.0, 0.0}, 0.5, &why), OdometryGate::Verdict::kReanchor);
+  l.Reanchor({0.0, 0.0, 0.0});
+  l.Update({0.0, 0.0, 0.0}, nullptr, false);
+  EXPECT_NEAR(l.Estimate().x, 31.0, 0.15);
+  EXPECT_NEAR(l.Estimate().y, 6.2, 0.15);
+  EXPECT_EQ(gate.Check({0.1, 0.0, 0.0}, 0.6, &why), OdometryGate::Verdict::kAccept);
+  l.Update({0.1, 0.0, 0.0}, nullptr, false);
+  EXPECT_NEAR(l.Estimate().x, 31.1, 0.15);
+  // Readings that jump about (each far from the last) never re-anchor.
+  for (int k = 0; k < 20; ++k) {
+    EXPECT_EQ(gate.Check({100.0 * (k % 2 == 0 ? 1 : -1), 0.0, 0.0}, 0.7 + 0.1 * k, &why),
+              OdometryGate::Verdict::kRefuse);
+  }
+  EXPECT_THROW(OdometryGate(OdometryGateOptions{0.0, 1.0, 0.05, 0.1, 10}), std::invalid_argument);
 }
 
 }  // namespace

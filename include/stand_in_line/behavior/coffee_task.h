@@ -119,6 +119,10 @@ class CoffeeTask {
   CoffeeTask(CoffeeTaskOptions options, StandInLine line);
 
   CoffeeTaskOutput Step(const CoffeeTaskInput& in);
+  // A cycle without sensing at `time` [s]: the current state's time-out (and, while standing in
+  // line, the line behaviour's) still runs; when one has expired the errand fails, its reason
+  // naming the state, the time-out and `cause`. Returns true then.
+  bool TimeOut(double time, const std::string& cause);
 
   CoffeeState state() const { return state_; }
   const std::string& reason() const { return reason_; }

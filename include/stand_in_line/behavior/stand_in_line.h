@@ -192,6 +192,10 @@ class StandInLine {
   StandInLine(StandInLineOptions options, social::LineModel model, StandInLineTask task);
 
   StandInLineOutput Step(const StandInLineInput& in);
+  // A cycle without sensing (no robot pose: the state cannot be stepped), at `time` [s]: the
+  // current state's time-out still runs. When it has expired the behaviour fails, its reason
+  // naming the state, the time-out and `cause` (what sensing lacked); returns true then.
+  bool TimeOut(double time, const std::string& cause);
 
   LineState state() const { return state_; }
   const std::string& reason() const { return reason_; }

@@ -61,6 +61,14 @@ class Errand {
   Errand(Kind kind, const RobotConfig& config, behavior::StandInLineTask task);
 
   ErrandDecision Step(const ErrandInput& in);
+  // A cycle in which sensing failed at `time` [s]: `missing` names what (e.g. "no robot pose"),
+  // `hint` what to check ("is navigation running?"; may be empty). The behaviour is not stepped
+  // (it needs the robot's pose) but its clock runs: the current state's time-out fires as it
+  // would have (its reason naming `missing`), and sensing lost for longer than the loop's
+  // sensing_timeout_s ends the errand failed with "<missing> for <N> s: <hint>". The decision
+  // stops the robot. A sensed Step afterwards resumes where the behaviour was.
+  ErrandDecision StepUnsensed(double time, const std::string& missing,
+                              const std::string& hint = "");
 
   Kind kind() const { return kind_; }
   // At the line: the line task, or the errand from standing in line to thanking. Localization
@@ -76,6 +84,9 @@ class Errand {
   behavior::StandInLineTask task_;
   std::optional<behavior::StandInLine> line_;
   std::optional<behavior::CoffeeTask> coffee_;
+  double sensing_timeout_s_ = 10.0;       // [s] RobotLoopOptions::sensing_timeout_s
+  std::optional<double> unsensed_since_;  // [s] sensing has failed since
+  std::optional<std::string> lost_;       // the errand ended for lack of sensing: why
 };
 
 }  // namespace stand_in_line::robot

@@ -11,6 +11,7 @@
 // Frames: odometry in odom, the estimate in map (REP-105). No clock, no ROS.
 
 #include <optional>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -20,6 +21,44 @@
 #include "stand_in_line/navigation/particle_filter.h"
 
 namespace stand_in_line::robot {
+
+// Odometry the base can have produced: each reading must follow the last accepted one by no more
+// than the base can travel in the time between them (max_speed_m_s, max_turn_rad_s, plus a slack
+// for timing jitter), so that one corrupt message (x = 1e300) cannot poison the estimate for good.
+// An odometry source that restarts (a jump that then stays put) is re-anchored: after
+// `reanchor_after` readings in a row that agree with each other but not with the last accepted
+// one, the new readings are taken as a reset (kReanchor: no motion between the two).
+struct OdometryGateOptions {
+  // [m/s], [rad/s] well above the base's 0.2 m/s and 0.8 rad/s (navigation/base_control.h): a
+  // push or wheel slip is odometry too, a teleport is not.
+  double max_speed_m_s = 1.0;
+  double max_turn_rad_s = 3.0;
+  double slack_m = 0.05;    // [m] allowed whatever the time between readings
+  double slack_rad = 0.10;  // [rad]
+  int reanchor_after = 10;  // readings
+};
+
+class OdometryGate {
+ public:
+  enum class Verdict { kAccept, kRefuse, kReanchor };
+  // Throws std::invalid_argument when an option is not finite and > 0 (reanchor_after >= 1).
+  explicit OdometryGate(OdometryGateOptions options = {});
+  // The reading `odometry` (odom frame) at `time` [s]; `why` says what is wrong with a refused
+  // one (a non-finite pose or time, or the jump and what the base could have done).
+  Verdict Check(const Pose2& odometry, double time, std::string* why);
+
+ private:
+  bool Reachable(const Pose2& from, double from_time, const Pose2& to, double to_time,
+                 std::string* why) const;
+
+  OdometryGateOptions options_;
+  bool started_ = false;
+  Pose2 last_;  // the last accepted reading, and its time
+  double last_time_ = 0;
+  int refused_in_row_ = 0;
+  Pose2 refused_;  // the last refused reading, and its time
+  double refused_time_ = 0;
+};
 
 class Localizer {
  public:
@@ -39,6 +78,9 @@ class Localizer {
   // the robot stands in line. When the hold begins the estimate is anchored to this odometry;
   // when it ends the filter restarts around the held estimate.
   void Update(const Pose2& odometry, const RangeReadings* readings, bool hold);
+  // The odometry restarted: `odometry` is where the reading now stands for the same place as the
+  // last one; the estimate stays where it is (no motion), later readings move it from here.
+  void Reanchor(const Pose2& odometry);
 
   // The estimate (map frame) at the last odometry given, or carried on to `odometry` (the
   // reading since, while held or dead-reckoning; the filter's estimate otherwise).

@@ -39,6 +39,10 @@ struct RobotLoopOptions {
   // [m], [rad] the filter starts spread this much around the known start pose.
   double initial_spread_m = 0.10;
   double initial_spread_rad = 0.05;
+  // [s] sensing lost this long (no robot pose: the localization is gone) ends the errand failed,
+  // naming what is missing (robot::Errand::StepUnsensed); the behaviours' own time-outs run
+  // meanwhile. Chosen: long enough for a respawned navigation node to come back (~3 s).
+  double sensing_timeout_s = 10.0;
 
   static RobotLoopOptions Load(OptionReader& reader);
   void Validate() const;
