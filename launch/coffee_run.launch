@@ -21,7 +21,9 @@
     <arg name="seed" value="$(arg seed)"/>
   </include>
 
-  <node pkg="stand_in_line" type="coffee_task" name="coffee_task" output="screen">
+  <!-- respawn: it comes back idle (the goal it ran is lost: its client must send it again). -->
+  <node pkg="stand_in_line" type="coffee_task" name="coffee_task" output="screen"
+        respawn="true" respawn_delay="2">
     <param name="package_root" value="$(find stand_in_line)"/>
     <!-- The counters are the scenario's site's (a real robot: a site file). -->
     <param name="site" value="$(arg scenario)"/>
@@ -31,7 +33,9 @@
        e.g. rosrun stand_in_line join_line _site:=...; line_run.launch does that); the errand
        runs its own line step, so do not send it one while an errand runs (both would drive
        cmd_vel). -->
-  <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen">
+  <!-- respawn: it comes back idle (the goal it ran is lost: its client must send it again). -->
+  <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen"
+        respawn="true" respawn_delay="2">
     <param name="package_root" value="$(find stand_in_line)"/>
   </node>
 

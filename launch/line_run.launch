@@ -21,7 +21,9 @@
     <arg name="seed" value="$(arg seed)"/>
   </include>
 
-  <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen">
+  <!-- respawn: it comes back idle (the goal it ran is lost: its client must send it again). -->
+  <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen"
+        respawn="true" respawn_delay="2">
     <param name="package_root" value="$(find stand_in_line)"/>
   </node>
 

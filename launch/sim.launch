@@ -14,7 +14,12 @@
 
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find stand_in_line)/urdf/xavier.urdf"/>
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+  <!-- The robot's modules restart when they die (respawn, 2 s later): each starts from its
+       parameters alone (navigation from the first odometry pose), and while one is gone the
+       others stop the base (base_control: no command or stale sensors; the errand: no pose,
+       include/stand_in_line/ros/errand_node.h). The sim owns the time: it is required. -->
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"
+        respawn="true" respawn_delay="2"/>
 
   <node pkg="stand_in_line" type="sim" name="sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
@@ -24,26 +29,30 @@
     <param name="seed" value="$(arg seed)"/>
   </node>
 
-  <node pkg="stand_in_line" type="base_control" name="base_control" output="screen">
+  <node pkg="stand_in_line" type="base_control" name="base_control" output="screen"
+        respawn="true" respawn_delay="2">
     <param name="config" value="$(find stand_in_line)/config/navigation.yaml"/>
   </node>
 
-  <node pkg="stand_in_line" type="navigation" name="navigation" output="screen">
+  <node pkg="stand_in_line" type="navigation" name="navigation" output="screen"
+        respawn="true" respawn_delay="2">
     <!-- The robot's map is the scenario's site's (a real robot: a site file, robot.launch). -->
     <param name="site" value="$(arg scenario)"/>
     <param name="config" value="$(find stand_in_line)/config/navigation.yaml"/>
   </node>
 
-  <node pkg="stand_in_line" type="pan_tilt" name="pan_tilt" output="screen">
+  <node pkg="stand_in_line" type="pan_tilt" name="pan_tilt" output="screen"
+        respawn="true" respawn_delay="2">
     <param name="config" value="$(find stand_in_line)/config/pan_tilt.yaml"/>
   </node>
 
-  <node pkg="stand_in_line" type="text_to_speech" name="text_to_speech" output="screen">
+  <node pkg="stand_in_line" type="text_to_speech" name="text_to_speech" output="screen"
+        respawn="true" respawn_delay="2">
     <param name="config" value="$(find stand_in_line)/config/speech.yaml"/>
   </node>
 
   <node pkg="stand_in_line" type="stereo_vision" name="stereo_vision" output="screen"
-        if="$(arg stereo_vision)">
+        if="$(arg stereo_vision)" respawn="true" respawn_delay="2">
     <param name="config" value="$(find stand_in_line)/config/perception.yaml"/>
     <!-- The left camera's optical centre at tilt 0: pan joint 1.25 + tilt 0.05 + 0.05 (URDF). -->
     <param name="camera_height" value="1.35"/>

@@ -17,14 +17,12 @@ BaseControlNode::BaseControlNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : tf_listener_(tf_buffer_) {
   NodeParams params(private_nh);
   const std::string config = params.ConfigPath();
-  const auto rate_hz = params.Get<double>("rate_hz", 10.0);
-  cmd_timeout_s_ = params.Get<double>("cmd_timeout_s", 0.5);
-  const int sonars = params.Get<int>("sonars", 24);
+  // The watchdog must bite: a request older than 5 s is no request (the default is 0.5 s).
+  const auto rate_hz = params.GetInRange<double>("rate_hz", 10.0, 1.0, 1000.0);
+  cmd_timeout_s_ = params.GetInRange<double>("cmd_timeout_s", 0.5, 0.01, 5.0);
+  const int sonars = params.GetInRange<int>("sonars", 24, 0, 64);
   const auto base_frame = params.Get<std::string>("base_frame", "base_link");
   params.Finish();
-  if (!(rate_hz > 0) || rate_hz > 1000) throw OptionError("~rate_hz: must be in (0, 1000]");
-  if (!(cmd_timeout_s_ > 0)) throw OptionError("~cmd_timeout_s: must be > 0");
-  if (sonars < 0) throw OptionError("~sonars: must be >= 0");
   const NavigationOptions options =
       config.empty() ? NavigationOptions{} : NavigationOptions::LoadFile(config);
   options.base_control.Validate();

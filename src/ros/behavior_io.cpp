@@ -1,5 +1,7 @@
 #include "stand_in_line/ros/behavior_io.h"
 
+#include "stand_in_line/common/format.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -122,12 +124,23 @@ std::optional<cv::Mat> BehaviorIo::TakeCupImage() {
 }
 
 bool BehaviorIo::Sense(const ros::Time& now, stand_in_line::behavior::StandInLineInput* in,
-                       std::string* why) {
+                       std::string* why, std::string* detail) {
   in->time = now.toSec();
   try {
-    in->robot = FromRos(tf_buffer_.lookupTransform(map_frame_, base_frame_, ros::Time(0)));
+    const geometry_msgs::TransformStamped pose =
+        tf_buffer_.lookupTransform(map_frame_, base_frame_, ros::Time(0));
+    // The latest the chain has: when a link of it (navigation's map -> odom) stops, tf keeps
+    // answering with its last time for as long as it caches. A pose that old is none.
+    const double age = (now - pose.header.stamp).toSec();
+    if (age > kMaxPoseAgeS) {
+      *why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + ")";
+      *detail = "the latest is " + stand_in_line::FormatFixed(age, 1) + " s old";
+      return false;
+    }
+    in->robot = FromRos(pose);
   } catch (const tf2::TransformException& e) {
-    *why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + "): " + e.what();
+    *why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + ")";
+    *detail = e.what();
     return false;
   }
   in->ranges = ranges_->Readings();

@@ -11,6 +11,7 @@
 
 #include "stand_in_line/robot/site.h"
 #include "stand_in_line/ros/conversions.h"
+#include "stand_in_line/ros/input_checks.h"
 #include "stand_in_line/ros/node.h"
 
 namespace stand_in_line_ros {
@@ -28,30 +29,43 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   const auto map_path = params.Get<std::string>("map", "");
   const auto site_path = params.Get<std::string>("site", "");
   const auto initial = params.Get<std::vector<double>>("initial_pose", {});
-  spread_.x() = spread_.y() = params.Get<double>("initial_spread_m", 0.1);
-  spread_.z() = params.Get<double>("initial_spread_rad", 0.05);
+  spread_.x() = spread_.y() = params.GetInRange<double>("initial_spread_m", 0.1, 0.0, 10.0);
+  spread_.z() = params.GetInRange<double>("initial_spread_rad", 0.05, 0.0, M_PI);
   const std::string config = params.ConfigPath();
-  const int sonars = params.Get<int>("sonars", 24);
+  const int sonars = params.GetInRange<int>("sonars", 24, 0, 64);
   base_frame_ = params.Get<std::string>("base_frame", "base_link");
   odom_frame_ = params.Get<std::string>("odom_frame", "odom");
   map_frame_ = params.Get<std::string>("map_frame", "map");
-  transform_tolerance_s_ = params.Get<double>("transform_tolerance_s", 0.1);
-  readings_timeout_s_ = params.Get<double>("readings_timeout_s", 0.5);
+  transform_tolerance_s_ = params.GetInRange<double>("transform_tolerance_s", 0.1, 0.0, 5.0);
+  readings_timeout_s_ = params.GetInRange<double>("readings_timeout_s", 0.5, 0.01, 10.0);
+  stand_in_line::robot::OdometryGateOptions gate;
+  gate.max_speed_m_s =
+      params.GetInRange<double>("max_odom_speed_m_s", gate.max_speed_m_s, 0.01, 100.0);
+  gate.max_turn_rad_s =
+      params.GetInRange<double>("max_odom_turn_rad_s", gate.max_turn_rad_s, 0.01, 100.0);
+  odometry_gate_ = stand_in_line::robot::OdometryGate(gate);
   params.Finish();
   if (!initial.empty() && initial.size() != 3) {
     throw OptionError("~initial_pose: must be [x, y, yaw], got " + std::to_string(initial.size()) +
                       " numbers");
   }
-  if (!(spread_.x() >= 0) || !(spread_.z() >= 0)) {
-    throw OptionError("~initial_spread_m, ~initial_spread_rad: must be >= 0");
+  for (const double v : initial) {
+    if (!std::isfinite(v)) throw OptionError("~initial_pose: must be finite");
   }
-  if (sonars < 0) throw OptionError("~sonars: must be >= 0");
   if (!site_path.empty()) map_ = stand_in_line::robot::Site::FromScenarioFile(site_path).map;
   if (!map_path.empty()) map_ = OccupancyMap::Load(map_path);
   if (map_path.empty() && site_path.empty()) {
     throw OptionError("~map or ~site: one of them is required");
   }
-  if (!initial.empty()) initial_pose_ = Pose2{initial[0], initial[1], initial[2]};
+  if (!initial.empty()) {
+    initial_pose_ = Pose2{initial[0], initial[1], initial[2]};
+    constexpr double kFar = 1e6;  // [m] no cell index beyond
+    if (std::abs(initial[0]) > kFar || std::abs(initial[1]) > kFar ||
+        map_.StateAt({initial[0], initial[1]}) != stand_in_line::navigation::CellState::kFree) {
+      throw OptionError("~initial_pose: (" + std::to_string(initial[0]) + ", " +
+                        std::to_string(initial[1]) + ") is not on a free cell of the map");
+    }
+  }
   options_ = config.empty() ? NavigationOptions{} : NavigationOptions::LoadFile(config);
   localizer_ = std::make_unique<stand_in_line::robot::Localizer>(map_, options_.particle_filter,
                                                                  true, spread_);
@@ -87,14 +101,29 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
 }
 
 void NavigationNode::OnOdom(const nav_msgs::Odometry& odom) {
-  const Pose2 o = FromRos(odom.pose.pose);
-  if (!std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.yaw)) {
-    ROS_ERROR("navigation: odometry (%g, %g, %g) is not finite; ignored", o.x, o.y, o.yaw);
+  Pose2 o;
+  std::string why;
+  if (!CheckOdometryPose(odom.pose.pose, &o, &why)) {
+    ROS_WARN_THROTTLE(5.0, "navigation: %s dropped: %s", odom_sub_.getTopic().c_str(), why.c_str());
+    return;
+  }
+  using Verdict = stand_in_line::robot::OdometryGate::Verdict;
+  const Verdict verdict = odometry_gate_.Check(o, odom.header.stamp.toSec(), &why);
+  if (verdict == Verdict::kRefuse) {
+    ROS_WARN_THROTTLE(5.0, "navigation: %s dropped: pose.pose: %s", odom_sub_.getTopic().c_str(),
+                      why.c_str());
     return;
   }
   if (!have_odom_) {
     have_odom_ = true;
     localizer_->Initialize(initial_pose_.value_or(o), spread_);
+  }
+  if (verdict == Verdict::kReanchor) {
+    ROS_WARN(
+        "navigation: %s jumped and stayed at (%.2f, %.2f, %.2f): taken as an odometry "
+        "restart, the estimate stays at (%.2f, %.2f, %.2f)",
+        odom_sub_.getTopic().c_str(), o.x, o.y, o.yaw, estimate_.x, estimate_.y, estimate_.yaw);
+    localizer_->Reanchor(o);
   }
   const bool fresh = odom.header.stamp.toSec() - ranges_->Time() <= readings_timeout_s_;
   const stand_in_line::RangeReadings readings = ranges_->Readings();
@@ -126,17 +155,18 @@ void NavigationNode::OnHold(const std_msgs::Bool& hold) {
 }
 
 void NavigationNode::OnInitialPose(const geometry_msgs::PoseWithCovarianceStamped& msg) {
-  const Pose2 pose = FromRos(msg.pose.pose);
-  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
-    ROS_ERROR("navigation: initialpose is not finite; ignored");
+  Pose2 pose;
+  Eigen::Vector3d variance;
+  std::string why;
+  if (!CheckInitialPose(msg, map_frame_, map_, &pose, &variance, &why)) {
+    ROS_WARN_THROTTLE(5.0, "navigation: %s dropped: %s", initial_sub_.getTopic().c_str(),
+                      why.c_str());
     return;
   }
-  const auto sigma = [](double variance, double fallback) {
-    return std::isfinite(variance) && variance > 0 ? std::sqrt(variance) : fallback;
-  };
-  const Eigen::Matrix3d c = PlanarCovarianceFromRos(msg.pose.covariance);
-  const Eigen::Vector3d s(sigma(c(0, 0), spread_.x()), sigma(c(1, 1), spread_.y()),
-                          sigma(c(2, 2), spread_.z()));
+  // A zero variance (rviz's 2D Pose Estimate) is "the default spread".
+  const auto sigma = [](double v, double fallback) { return v > 0 ? std::sqrt(v) : fallback; };
+  const Eigen::Vector3d s(sigma(variance.x(), spread_.x()), sigma(variance.y(), spread_.y()),
+                          sigma(variance.z(), spread_.z()));
   localizer_->Initialize(pose, s);
   estimate_ = localizer_->Estimate();
   initial_pose_ = pose;

@@ -2,13 +2,22 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <set>
+#include <system_error>
 
 namespace stand_in_line_ros {
 
 NodeParams::NodeParams(const ros::NodeHandle& private_nh) : nh_(private_nh) {}
 
-std::string NodeParams::ConfigPath() { return Get<std::string>("config", ""); }
+std::string NodeParams::ConfigPath() {
+  const auto path = Get<std::string>("config", "");
+  std::error_code error;
+  if (!path.empty() && !std::filesystem::is_regular_file(path, error)) {
+    throw stand_in_line::OptionError(nh_.resolveName("config") + ": '" + path + "' is not a file");
+  }
+  return path;
+}
 
 void NodeParams::Finish(const std::vector<std::string>& also_known) {
   std::vector<std::string> names;

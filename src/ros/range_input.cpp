@@ -7,6 +7,8 @@
 
 #include <tf2/utils.h>
 
+#include "stand_in_line/ros/input_checks.h"
+
 namespace stand_in_line_ros {
 
 using stand_in_line::Pose2;
@@ -60,20 +62,18 @@ void RangeInput::OnScan(const sensor_msgs::LaserScan& scan) {
   if (!Mount(scan.header.frame_id, &mount, &xy)) return;
   std::vector<Eigen::Vector2d> points;
   int nans = 0;
-  for (size_t i = 0; i < scan.ranges.size(); ++i) {
-    const double r = scan.ranges[i];
-    if (std::isnan(r)) {
-      ++nans;
-      continue;
-    }
-    if (!std::isfinite(r) || r > scan.range_max || r < scan.range_min) continue;  // no return
-    const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
-    points.push_back(
-        stand_in_line::TransformPoint(mount, Eigen::Vector2d(r * std::cos(a), r * std::sin(a))));
+  std::string why;
+  if (!ScanToPoints(scan, mount, &points, &nans, &why)) {
+    // It tells nothing: the laser's last time stays, so that it turns stale as a silent laser
+    // does (base_control then stops), instead of reading as a clear view.
+    ROS_WARN_THROTTLE(5.0, "%s: %s dropped (the laser counts as stale): %s",
+                      ros::this_node::getName().c_str(), scan_sub_.getTopic().c_str(), why.c_str());
+    return;
   }
   if (nans > 0) {
-    ROS_WARN_THROTTLE(5.0, "%s: scan has %d NaN ranges of %zu; those beams are skipped",
-                      ros::this_node::getName().c_str(), nans, scan.ranges.size());
+    ROS_WARN_THROTTLE(5.0, "%s: %s has %d NaN ranges of %zu; those beams are skipped",
+                      ros::this_node::getName().c_str(), scan_sub_.getTopic().c_str(), nans,
+                      scan.ranges.size());
   }
   readings_.laser = std::move(points);
   scan_time_ = scan.header.stamp.toSec();

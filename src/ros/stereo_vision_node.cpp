@@ -9,7 +9,9 @@
 #include <geometry_msgs/Point.h>
 #include <sensor_msgs/image_encodings.h>
 
+#include "stand_in_line/ros/input_checks.h"
 #include "stand_in_line/ros/node.h"
+#include "stand_in_line/ros/pan_tilt_node.h"
 
 namespace stand_in_line_ros {
 
@@ -122,37 +124,24 @@ StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_n
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_);
   }
-  mount_.height_m = params.Get("camera_height", mount_.height_m);
-  if (!(mount_.height_m > 0.0 && mount_.height_m < 5.0)) {
-    throw stand_in_line::OptionError(private_nh_.resolveName("camera_height") +
-                                     ": must be in (0, 5) m");
-  }
+  mount_.height_m = params.GetInRange("camera_height", mount_.height_m, 0.05, 5.0);
   pan_joint_ = params.Get<std::string>("pan_joint", "pan_joint");
   tilt_joint_ = params.Get<std::string>("tilt_joint", "tilt_joint");
-  const int queue = params.Get("sync_queue_size", 5);
-  if (queue < 1) {
-    throw stand_in_line::OptionError(private_nh_.resolveName("sync_queue_size") + ": must be >= 1");
-  }
+  const int queue = params.GetInRange("sync_queue_size", 5, 1, 100);
   error_model_.disparity_sigma_px =
-      params.Get("disparity_sigma_px", error_model_.disparity_sigma_px);
+      params.GetInRange("disparity_sigma_px", error_model_.disparity_sigma_px, 0.0, 100.0);
   error_model_.min_position_sigma_m =
-      params.Get("min_position_sigma_m", error_model_.min_position_sigma_m);
-  error_model_.facing_sigma_rad = params.Get("facing_sigma_rad", error_model_.facing_sigma_rad);
-  if (!(error_model_.disparity_sigma_px >= 0.0 && error_model_.min_position_sigma_m >= 0.0 &&
-        error_model_.facing_sigma_rad >= 0.0)) {
-    throw stand_in_line::OptionError(private_nh_.getNamespace() +
-                                     ": the error model's sigmas must be >= 0");
-  }
+      params.GetInRange("min_position_sigma_m", error_model_.min_position_sigma_m, 0.0, 10.0);
+  error_model_.facing_sigma_rad =
+      params.GetInRange("facing_sigma_rad", error_model_.facing_sigma_rad, 0.0, M_PI);
   const auto input = params.Get<std::string>("input", "stereo");
   if (input != "stereo" && input != "depth") {
     throw stand_in_line::OptionError(private_nh_.resolveName("input") +
                                      ": must be 'stereo' or 'depth', got '" + input + "'");
   }
-  depth_baseline_ = params.Get("depth_baseline", depth_baseline_);
-  if (!(depth_baseline_ > 0.0)) {
-    throw stand_in_line::OptionError(private_nh_.resolveName("depth_baseline") + ": must be > 0");
-  }
+  depth_baseline_ = params.GetInRange("depth_baseline", depth_baseline_, 0.001, 2.0);
   params.Finish(kReconfigureParams);
+  HeadLimitsFromUrdf();
   detector_ = std::make_unique<PeopleDetector>(options_, MonotonicSeconds);
 
   people_pub_ = nh_.advertise<stand_in_line::PersonArray>("people", 5);
@@ -203,10 +192,38 @@ StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_n
            people_pub_.getTopic().c_str());
 }
 
+void StereoVisionNode::HeadLimitsFromUrdf() {
+  // Without a URDF, what the distance map can be built for (perception::CheckMount, rounded in).
+  pan_range_ = {-2.0 * M_PI, 2.0 * M_PI, 0.0};
+  tilt_range_ = {-1.5, 1.5, 0.0};
+  std::string key;
+  std::string urdf_xml;
+  if (!nh_.searchParam("robot_description", key) || !nh_.getParam(key, urdf_xml)) {
+    ROS_INFO(
+        "stereo_vision: no robot_description; joint_states are checked against "
+        "pan +-2 pi and tilt +-1.5 rad");
+    return;
+  }
+  // The URDF's limits when it has the joints; otherwise (another robot's URDF) the wide ones.
+  try {
+    pan_range_ = JointRangeFromUrdf(urdf_xml, pan_joint_);
+    tilt_range_ = JointRangeFromUrdf(urdf_xml, tilt_joint_);
+  } catch (const std::exception& e) {
+    ROS_WARN(
+        "stereo_vision: robot_description: %s; joint_states are checked against pan +-2 pi "
+        "and tilt +-1.5 rad",
+        e.what());
+    pan_range_ = {-2.0 * M_PI, 2.0 * M_PI, 0.0};
+    tilt_range_ = {-1.5, 1.5, 0.0};
+  }
+}
+
 void StereoVisionNode::OnJoints(const sensor_msgs::JointState& joints) {
-  for (size_t i = 0; i < joints.name.size() && i < joints.position.size(); ++i) {
-    if (joints.name[i] == pan_joint_) mount_.pan_rad = joints.position[i];
-    if (joints.name[i] == tilt_joint_) mount_.tilt_rad = joints.position[i];
+  std::string why;
+  if (!HeadFromJointState(joints, pan_joint_, pan_range_, tilt_joint_, tilt_range_, &mount_,
+                          &why)) {
+    ROS_WARN_THROTTLE(5.0, "stereo_vision: %s dropped: %s", joints_sub_.getTopic().c_str(),
+                      why.c_str());
   }
 }
 

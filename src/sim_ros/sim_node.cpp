@@ -111,24 +111,20 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   const stand_in_line::sim::Scenario scenario = stand_in_line::sim::Scenario::Load(scenario_path);
   int seed = params.Get<int>("seed", -1);
   if (seed < 0) seed = static_cast<int>(scenario.seed);
-  realtime_factor_ = params.Get<double>("realtime_factor", 1.0);
+  // 0 = as fast as possible; at most 1000 times real time.
+  realtime_factor_ = params.GetInRange<double>("realtime_factor", 1.0, 0.0, 1000.0);
   const auto step_override = params.Get<double>("step_s", 0.0);
   const auto camera_rate_hz = params.Get<double>("camera_rate_hz", 1.25);
-  holder_view_tilt_rad_ = params.Get<double>("holder_view_tilt_rad", 0.8);
-  cmd_timeout_s_ = params.Get<double>("cmd_timeout_s", 0.5);
-  people_period_s_ = params.Get<double>("people_period_s", 0.5);
+  holder_view_tilt_rad_ = params.GetInRange<double>("holder_view_tilt_rad", 0.8, -1.5, 1.5);
+  cmd_timeout_s_ = params.GetInRange<double>("cmd_timeout_s", 0.5, 0.01, 5.0);
+  people_period_s_ = params.GetInRange<double>("people_period_s", 0.5, 0.01, 60.0);
   pan_joint_ = params.Get<std::string>("pan_joint", "pan_joint");
   tilt_joint_ = params.Get<std::string>("tilt_joint", "tilt_joint");
   params.Finish();
-  if (!(realtime_factor_ >= 0) || !std::isfinite(realtime_factor_)) {
-    throw OptionError("~realtime_factor: must be >= 0 (0 = as fast as possible)");
-  }
   if (!(step_override >= 0) || step_override > 1.0) throw OptionError("~step_s: must be in (0, 1]");
   if (!(camera_rate_hz > 0) || camera_rate_hz > 100) {
     throw OptionError("~camera_rate_hz: must be in (0, 100]");
   }
-  if (!(cmd_timeout_s_ > 0)) throw OptionError("~cmd_timeout_s: must be > 0");
-  if (!(people_period_s_ > 0)) throw OptionError("~people_period_s: must be > 0");
   camera_period_s_ = 1.0 / camera_rate_hz;
 
   // config/sim.yaml: the world (the robot's own loop is the robot's nodes).

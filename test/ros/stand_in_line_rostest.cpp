@@ -11,10 +11,12 @@
 //     line_state).
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -59,6 +61,9 @@ class ScriptedWorld {
 
   double x = 0, y = 0, yaw = 0;
   bool hold_seen = false, enable_seen = false;
+  // False: the pose goes silent on tf (as when navigation dies). Set from the test thread.
+  std::atomic<bool> publish_pose{true};
+  double LastV() const { return v_; }
   // servers_free, published every tick once set; the robot_server of the last line_state. The
   // callbacks run on the test's AsyncSpinner, hence the lock.
   void SetServers(const stand_in_line::ServersFree& servers) {
@@ -98,7 +103,7 @@ class ScriptedWorld {
     t.transform.translation.y = y;
     t.transform.rotation.z = std::sin(yaw / 2);
     t.transform.rotation.w = std::cos(yaw / 2);
-    tf_.sendTransform(t);
+    if (publish_pose) tf_.sendTransform(t);
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       if (servers_) {
@@ -236,6 +241,47 @@ TEST_F(StandInLineNodeTest, InvalidGoalsAreRejectedWithAReasonAndTheNodeStaysUp)
       << client_.getResult()->reason;
   EXPECT_TRUE(testing::NodeAlive("/stand_in_line"));
   EXPECT_FALSE(world_.moved);
+}
+
+// The robot's pose goes silent mid-errand (navigation died): the base is stopped and the goal
+// ends aborted within the sensing time-out (config/robot.yaml: 10 s, after the pose has aged
+// 2 s), naming what is missing; the node then takes a new goal.
+// Polls `done` until true or `timeout` [s] of wall time (the callbacks run on the AsyncSpinner).
+bool PollUntil(const std::function<bool()>& done, double timeout) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+  while (ros::ok() && !done() && ros::WallTime::now() < end) ros::WallDuration(0.05).sleep();
+  return done();
+}
+
+TEST_F(StandInLineNodeTest, WithoutARobotPoseTheGoalIsAbortedNamingIt) {
+  FeedbackRecord feedback;
+  client_.sendGoal(Goal(world_.x + 3.0, world_.y + 1.5, M_PI / 2), Client::SimpleDoneCallback(),
+                   Client::SimpleActiveCallback(), feedback.Callback());
+  ASSERT_TRUE(PollUntil([&] { return feedback.Count() > 0; }, 30.0)) << "no feedback";
+  ASSERT_FALSE(client_.getState().isDone()) << client_.getState().getText();
+  world_.publish_pose = false;
+  const ros::Time lost = ros::Time::now();
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(40.0))) << "the errand hangs without a pose";
+  const double took = (ros::Time::now() - lost).toSec();
+  world_.publish_pose = true;
+  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::ABORTED)
+      << client_.getState().toString();
+  ASSERT_TRUE(client_.getResult());
+  EXPECT_FALSE(client_.getResult()->success);
+  EXPECT_NE(client_.getResult()->reason.find(
+                "no robot pose (map -> base_link) for 10 s: is navigation running?"),
+            std::string::npos)
+      << client_.getResult()->reason;
+  EXPECT_GE(took, 10.0);
+  EXPECT_LE(took, 10.0 + 2.0 + 3.0);  // the time-out, the pose's age limit, a margin
+  EXPECT_TRUE(PollUntil([&] { return world_.LastV() == 0.0; }, 5.0)) << "not stopped";
+  // Back: a new goal is taken.
+  client_.sendGoal(Goal(world_.x + 3.0, world_.y + 1.5, M_PI / 2));
+  ASSERT_TRUE(PollUntil(
+      [&] { return client_.getState() == actionlib::SimpleClientGoalState::ACTIVE; }, 30.0))
+      << client_.getState().toString() << ": " << client_.getState().getText();
+  client_.cancelGoal();
+  client_.waitForResult(ros::Duration(10.0));
 }
 
 TEST_F(StandInLineNodeTest, NobodyInLineTakesTheHeadAndSucceeds) {

@@ -17,9 +17,11 @@
 // Parameters (private; an unknown one is an error):
 //   ~config        navigation YAML (config/navigation.yaml; its base_control section is used);
 //                  default: built-in defaults
-//   ~rate_hz       [Hz] (default 10: the control cycle BaseControl's reaction time assumes)
-//   ~cmd_timeout_s [s] (default 0.5)
-//   ~sonars        transducers in the ring (default 24)
+//   ~rate_hz       [Hz] in [1, 1000] (default 10: the control cycle BaseControl's reaction
+//                  time assumes)
+//   ~cmd_timeout_s [s] in [0.01, 5] (default 0.5)
+//   ~sonars        transducers in the ring, in [0, 64] (default 24)
+// A parameter out of its range is refused (one FATAL line naming it, exit 1).
 //   ~base_frame    (default "base_link")
 
 #include <string>

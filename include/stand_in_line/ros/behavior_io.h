@@ -66,8 +66,14 @@ class BehaviorIo {
 
   // This cycle's input at ROS time `now`: the robot's pose (tf map -> base_link, latest), the
   // people of a detection that arrived since the last call (fresh_detection), the range
-  // readings, an answer that arrived. False (and `why` set) when the robot's pose is unknown.
-  bool Sense(const ros::Time& now, stand_in_line::behavior::StandInLineInput* in, std::string* why);
+  // readings, an answer that arrived. False when the robot's pose is unknown or older than
+  // kMaxPoseAgeS: `why` names what is missing ("no robot pose (map -> base_link)"), `detail`
+  // tf's error or the pose's age.
+  bool Sense(const ros::Time& now, stand_in_line::behavior::StandInLineInput* in, std::string* why,
+             std::string* detail);
+  // [s] of ROS time: navigation publishes map -> odom with every odometry message (tens of Hz),
+  // so a pose this old means the chain has stopped; 2 s leaves room for a loaded machine.
+  static constexpr double kMaxPoseAgeS = 2.0;
   // Which of `service`'s servers (a line that feeds several) are free, by the last servers_free
   // (brought to ~map_frame by tf): ServersFreeFor (conversions.h). None is free until a message
   // came, so the robot at the head of such a line waits at the post.

@@ -20,7 +20,10 @@
 //     this node sends no cmd_vel. The counters come from the site (~site).
 // Both: a goal with a non-finite value or an unknown frame is rejected with the reason in the
 // result (and one logged line); a new goal preempts the active one; a cancel stops the robot;
-// the result's success and reason say how it ended.
+// the result's success and reason say how it ended. Without the robot's pose (BehaviorIo::Sense)
+// the robot stops and the errand's time-outs still run (robot::Errand::StepUnsensed): the goal
+// is aborted when one expires, or after config/robot.yaml's sensing_timeout_s without a pose
+// ("no robot pose (map -> base_link) for 10 s: is navigation running?").
 // Topics and tf: ros/behavior_io.h (people, scan, sonar/<i>, bump, speech/answer, speech/done,
 // servers_free, cup_holder/image_raw in; cmd_vel, pan_tilt/command, speech/say, line_state,
 // line_markers, navigation/hold_localization and stereo/enable out: true while the errand is at
@@ -30,11 +33,12 @@
 // Parameters (private; an unknown one is an error):
 //   ~package_root  the package folder (default: found above the working directory): the robot's
 //                  configuration (robot::RobotConfig: config/robot.yaml, behavior.yaml, ...)
-//   ~rate_hz       behaviour cycles per second of ROS time (default 10: the trials' 0.1 s)
+//   ~rate_hz       behaviour cycles per second of ROS time, in [1, 100] (default 10: the
+//                  trials' 0.1 s)
 //   ~site          coffee_task only (required): the site file (robot/site.h) whose points of
 //                  service are the counters, or a simulator scenario (its site is used)
-//   ~move_base_wait_s  coffee_task only: [s] wait for the move_base server at each leg before
-//                  failing (default 30)
+//   ~move_base_wait_s  coffee_task only: [s] in [0, 600], wait for the move_base server at each
+//                  leg before failing (default 30)
 //   and BehaviorIo's: ~map_frame, ~base_frame, ~sonar_count, ~pan_joint, ~tilt_joint
 
 #include <cmath>
@@ -172,15 +176,12 @@ ErrandNode<Action>::ErrandNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   NodeParams params(private_nh);
   config_ = LoadRobotConfig(&params);
   model_.emplace(config_.space, config_.line_model);
-  const double rate = params.Get("rate_hz", 10.0);
-  if (!(rate > 0.0 && rate <= 100.0)) {
-    throw stand_in_line::OptionError(private_nh.resolveName("rate_hz") + ": must be in (0, 100]");
-  }
+  const double rate = params.GetInRange("rate_hz", 10.0, 1.0, 100.0);
   if constexpr (kCoffee) {
     const auto site = params.Require<std::string>("site");
     site_ = stand_in_line::robot::Site::FromScenarioFile(site);
     if (site_->Lines().empty()) throw stand_in_line::OptionError(site + ": no line to stand in");
-    move_base_wait_s_ = params.Get("move_base_wait_s", move_base_wait_s_);
+    move_base_wait_s_ = params.GetInRange("move_base_wait_s", move_base_wait_s_, 0.0, 600.0);
   }
   io_ = std::make_unique<BehaviorIo>(nh, &params, IoOptionsOf(config_, kCoffee));
   params.Finish();
@@ -324,10 +325,14 @@ void ErrandNode<Action>::OnTimer(const ros::TimerEvent& /*event*/) {
   }
   const ros::Time now = ros::Time::now();
   stand_in_line::robot::ErrandInput in;
-  std::string why;
-  if (!io_->Sense(now, &in.sensing, &why)) {
-    ROS_WARN_THROTTLE(5.0, "%s: waiting: %s", Traits::kNode, why.c_str());
+  std::string why, detail;
+  if (!io_->Sense(now, &in.sensing, &why, &detail)) {
+    ROS_WARN_THROTTLE(5.0, "%s: waiting: %s: %s", Traits::kNode, why.c_str(), detail.c_str());
     io_->Stop();
+    // The errand decides (its time-outs run, sensing lost too long ends it); the node reports.
+    const stand_in_line::robot::ErrandDecision d =
+        errand_->StepUnsensed(now.toSec(), why, "is navigation running?");
+    if (d.failed) Finish(false, d.reason);
     return;
   }
   io_->SetPhase(errand_->AtLine(),

@@ -11,13 +11,21 @@
 // pose. The trials do the same (sim::Trial).
 //
 // Subscribes:
-//   odom                        nav_msgs/Odometry     the wheel odometry (frame odom)
+//   odom                        nav_msgs/Odometry     the wheel odometry (frame odom); a reading
+//                               that is not finite, or further from the last one than the base
+//                               can go in the time between (robot::OdometryGate, ~max_odom_*),
+//                               is dropped with a throttled warning; one that jumps and stays is
+//                               taken, after 10 readings, as an odometry restart
 //   scan, sonar/<i>, bump       the range sensors (range_input.h; mounts from tf)
 //   base/blocked                std_msgs/Bool         base_control stopped a translation
 //   navigation/hold_localization  std_msgs/Bool       see above
 //   initialpose                 geometry_msgs/PoseWithCovarianceStamped  (rviz's 2D Pose
 //                               Estimate, frame map): the filter restarts there with the
-//                               message's standard deviations (~initial_spread_* when zero)
+//                               message's standard deviations (~initial_spread_* when zero);
+//                               refused with a throttled warning when not in the map frame,
+//                               not finite, off the map or in a wall, or when a variance is not
+//                               finite, negative, or above 100 m^2 (x, y) / 10 rad^2 (yaw)
+//                               (ros/input_checks.h: CheckInitialPose)
 //   /move_base_simple/goal      geometry_msgs/PoseStamped  (rviz's 2D Nav Goal): sent on as a
 //                               move_base action goal
 // Publishes:
@@ -41,9 +49,15 @@
 //                        simulator's odometry starts at the scenario's robot.start)
 //   ~initial_spread_m, ~initial_spread_rad  the filter's initial standard deviations (0.1, 0.05)
 //   ~config              navigation YAML (config/navigation.yaml); default: built-in defaults
-//   ~sonars              (24), ~base_frame ("base_link"), ~odom_frame ("odom"), ~map_frame ("map")
-//   ~transform_tolerance_s  [s] (0.1)
-//   ~readings_timeout_s  [s] range readings older than this are not used by the filter (0.5)
+//   ~sonars              in [0, 64] (24), ~base_frame ("base_link"), ~odom_frame ("odom"),
+//                        ~map_frame ("map")
+//   ~transform_tolerance_s  [s] in [0, 5] (0.1)
+//   ~readings_timeout_s  [s] in [0.01, 10]: range readings older than this are not used by the
+//                        filter (0.5)
+//   ~max_odom_speed_m_s, ~max_odom_turn_rad_s  in [0.01, 100]: the fastest odometry believed
+//                        (1.0 m/s, 3.0 rad/s; robot::OdometryGateOptions)
+//   ~initial_spread_m in [0, 10], ~initial_spread_rad in [0, pi]; ~initial_pose on a free cell
+// A parameter out of its range is refused (one FATAL line naming it, exit 1).
 
 #include <memory>
 #include <optional>
@@ -86,6 +100,7 @@ class NavigationNode {
   stand_in_line::navigation::OccupancyMap map_;
   stand_in_line::navigation::NavigationOptions options_;
   std::unique_ptr<stand_in_line::robot::Localizer> localizer_;
+  stand_in_line::robot::OdometryGate odometry_gate_;
   std::unique_ptr<stand_in_line::navigation::Navigator> navigator_;
   std::optional<stand_in_line::Pose2> initial_pose_;
   Eigen::Vector3d spread_ = Eigen::Vector3d(0.1, 0.1, 0.05);

@@ -11,6 +11,7 @@
 //   }
 
 #include <exception>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,14 @@ class NodeParams {
   // ~key; throws OptionError when unset.
   template <typename T>
   T Require(const std::string& key);
+  // ~key (or `fallback`) within [lo, hi]; throws OptionError naming the parameter, the range and
+  // the value otherwise (NaN is never within). A node's own parameters have ranges so that, e.g.,
+  // a watchdog time-out of 1e9 s cannot turn the watchdog off.
+  template <typename T>
+  T GetInRange(const std::string& key, const T& fallback, const T& lo, const T& hi);
 
-  // The file named by ~config ("" when unset): the node's core options as YAML.
+  // The file named by ~config ("" when unset): the node's core options as YAML. Throws
+  // OptionError when it is set but names no regular file (a directory, nothing).
   std::string ConfigPath();
 
   // Throws OptionError naming every private parameter that is set but was neither read nor
@@ -101,6 +108,17 @@ T NodeParams::Get(const std::string& key, const T& fallback) {
   T value{};
   if (!nh_.getParam(key, value)) {
     throw stand_in_line::OptionError(nh_.resolveName(key) + ": wrong type");
+  }
+  return value;
+}
+
+template <typename T>
+T NodeParams::GetInRange(const std::string& key, const T& fallback, const T& lo, const T& hi) {
+  const T value = Get<T>(key, fallback);
+  if (!(value >= lo && value <= hi)) {
+    std::ostringstream text;
+    text << nh_.resolveName(key) << ": must be in [" << lo << ", " << hi << "], got " << value;
+    throw stand_in_line::OptionError(text.str());
   }
   return value;
 }

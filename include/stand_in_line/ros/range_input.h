@@ -6,8 +6,10 @@
 //
 // Subscribes (relative names, in the node's namespace):
 //   scan        sensor_msgs/LaserScan  a return r at angle a becomes the base_link point of (r cos
-//               a, r sin a) in the scan's frame; inf (or > range_max) is no return; a NaN beam
-//               is skipped with a throttled warning naming the count
+//               a, r sin a) in the scan's frame; +inf (or > range_max) is no return, -inf a return
+//               at range_min (REP-117); a NaN beam is skipped with a throttled warning naming the
+//               count. A scan with no ranges, none valid or a non-finite geometry is dropped
+//               (input_checks.h: ScanToPoints): the laser then turns stale, it is not clear
 //   sonar/<i>   sensor_msgs/Range      i = 0..sonars-1; range from the transducer, >= max_range
 //               is no echo (kept: the core treats max range as "nothing there")
 //   bump        std_msgs/Bool

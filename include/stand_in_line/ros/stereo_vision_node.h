@@ -6,7 +6,11 @@
 //   left/image_rect, right/image_rect   sensor_msgs/Image, rectified (mono8, mono16, rgb8, bgr8,
 //                                       rgba8 or bgra8)
 //   left/camera_info, right/camera_info sensor_msgs/CameraInfo of the rectified pair
-//   joint_states                        sensor_msgs/JointState: the head's pan and tilt (optional)
+//   joint_states                        sensor_msgs/JointState: the head's pan and tilt (optional;
+//                                       a message whose names and positions differ in number, or
+//                                       whose pan or tilt is not finite or outside the URDF's
+//                                       limits (robot_description; without it +-2 pi, +-1.5 rad)
+//                                       is dropped with a throttled warning)
 //   or, with ~input "depth", instead of the pair (an RGB-D camera):
 //   depth/image_rect, depth/camera_info sensor_msgs/Image in REP-118's 16UC1 (mm) or 32FC1 (m),
 //                                       its CameraInfo (P, or K when P is zero); the depth becomes
@@ -29,11 +33,14 @@
 //                     from the floor under the camera into ~frame_id by its x, y (as the trials
 //                     do, sim/trial.cpp); a pair without that transform is dropped with an error.
 //                     When unset, ~frame_id is taken to be that floor frame itself.
-//   ~camera_height    [m] optical centre above the floor (default 1.4; unused with ~camera_frame)
+//   ~camera_height    [m] optical centre above the floor, in [0.05, 5] (default 1.4; unused with
+//                     ~camera_frame)
 //   ~pan_joint, ~tilt_joint  joint names in joint_states (default "pan_joint", "tilt_joint")
-//   ~sync_queue_size  message_filters queue (default 5)
+//   ~sync_queue_size  message_filters queue, in [1, 100] (default 5)
 //   ~disparity_sigma_px, ~min_position_sigma_m, ~facing_sigma_rad  the error model of
 //                     stand_in_line/Person's covariance (perception/person_error.h)
+//                     (in [0, 100] px, [0, 10] m, [0, pi] rad); ~depth_baseline in [0.001, 2] m
+// A parameter out of its range is refused (one FATAL line naming it, exit 1).
 // dynamic_reconfigure (cfg/StereoVision.cfg): the detection thresholds, starting from ~config's.
 // A bad message (encoding, size, calibration) is logged with ROS_ERROR and dropped.
 
@@ -56,6 +63,7 @@
 #include <boost/thread/recursive_mutex.hpp>
 
 #include "stand_in_line/StereoVisionConfig.h"
+#include "stand_in_line/control/pan_tilt.h"
 #include "stand_in_line/perception/people_detector.h"
 #include "stand_in_line/ros/conversions.h"
 
@@ -92,6 +100,9 @@ class StereoVisionNode {
   // The mount at `stamp` (tf with ~camera_frame), and the camera's place on the floor.
   stand_in_line::perception::CameraMount MountAt(const ros::Time& stamp, double* camera_x,
                                                  double* camera_y);
+  // The head's limits joint_states are checked against (the URDF's, else the widest the
+  // distance map takes).
+  void HeadLimitsFromUrdf();
   void OnJoints(const sensor_msgs::JointState& joints);
   void OnReconfigure(const stand_in_line::StereoVisionConfig& config);
   void PublishDiagnostics(const stand_in_line::perception::DetectionResult& result,
@@ -106,6 +117,7 @@ class StereoVisionNode {
   std::string pan_joint_;
   std::string tilt_joint_;
   stand_in_line::perception::CameraMount mount_;
+  stand_in_line::control::JointRange pan_range_, tilt_range_;
   stand_in_line::perception::PersonErrorModel error_model_;
 
   std::mutex mutex_;  // guards options_ and detector_ (reconfigure vs. images)

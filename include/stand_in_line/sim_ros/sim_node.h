@@ -60,14 +60,15 @@
 //                      scenario); the package root above it also gives urdf/xavier.urdf,
 //                      urdf/xavier_sensors.yaml and data/personal_space.yaml
 //   ~seed              default (or < 0): the scenario's
-//   ~realtime_factor   sim seconds per wall second (default 1.0; 0 = as fast as possible)
+//   ~realtime_factor   sim seconds per wall second, in [0, 1000] (default 1.0; 0 = as fast as
+//                      possible)
 //   ~step_s            [s] one step (default: config's simulation.control_period_s)
 //   ~camera_rate_hz    [Hz] of sim time, stereo and cup-holder images (default 1.25: 800 ms)
 //   ~holder_view_tilt_rad  [rad] see cup_holder/image_raw (default 0.8: the cup-look tilt of
 //                      config/behavior.yaml, coffee_task.cup_tilt_rad = -0.82 in the behaviour's
 //                      up-positive convention, clamped to the URDF's 0.82 limit, less 0.02)
-//   ~cmd_timeout_s     [s] of sim time (default 0.5)
-//   ~people_period_s   [s] of sim time (default 0.5)
+//   ~cmd_timeout_s     [s] of sim time, in [0.01, 5] (default 0.5)
+//   ~people_period_s   [s] of sim time, in [0.01, 60] (default 0.5)
 //   ~pan_joint, ~tilt_joint  names in joint_states (default "pan_joint", "tilt_joint")
 // A scenario or config the simulator rejects stops the node (RunNode: one ROS_FATAL line, exit 1).
 
