@@ -1,5 +1,6 @@
 #include "stand_in_line/robot/errand.h"
 
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -11,7 +12,10 @@ using behavior::CoffeeState;
 
 Errand::Errand(Kind kind, const RobotConfig& config, behavior::StandInLineTask task,
                const navigation::OccupancyMap* map)
-    : kind_(kind), task_(std::move(task)), sensing_timeout_s_(config.loop.sensing_timeout_s) {
+    : kind_(kind),
+      task_(std::move(task)),
+      sensing_timeout_s_(config.loop.sensing_timeout_s),
+      localize_beyond_m_(config.loop.localize_beyond_m) {
   if (map != nullptr && config.loop.plan_short_goals) {
     router_.emplace(*map, config.navigation.planner.robot_radius_m, config.loop.direct_goal_max_m,
                     config.loop.handover_m);
@@ -27,9 +31,14 @@ Errand::Errand(Kind kind, const RobotConfig& config, behavior::StandInLineTask t
 
 bool Errand::AtLine() const { return !coffee_ || behavior::AtLine(coffee_->state()); }
 
-bool Errand::HoldsLocalization() const {
+bool Errand::HoldsLocalization(const Pose2& robot) const {
+  if (!AtLine()) return false;
   const behavior::LineState s = Line().state();
-  return AtLine() && s != behavior::LineState::kChooseLine && s != behavior::LineState::kApproach;
+  if (s != behavior::LineState::kChooseLine && s != behavior::LineState::kApproach) return true;
+  for (const behavior::ServicePoint& p : task_.services) {
+    if (std::hypot(p.point.x() - robot.x, p.point.y() - robot.y) <= localize_beyond_m_) return true;
+  }
+  return false;
 }
 
 behavior::CoffeeCamera Errand::Camera() const {

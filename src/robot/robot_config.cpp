@@ -20,6 +20,7 @@ RobotLoopOptions RobotLoopOptions::Load(OptionReader& reader) {
   reader.Get("plan_short_goals", &o.plan_short_goals);
   reader.Get("direct_goal_max_m", &o.direct_goal_max_m);
   reader.Get("handover_m", &o.handover_m);
+  reader.Get("localize_beyond_m", &o.localize_beyond_m);
   reader.Get("localization", &o.localization);
   reader.Get("initial_spread_m", &o.initial_spread_m);
   reader.Get("initial_spread_rad", &o.initial_spread_rad);
@@ -37,6 +38,7 @@ void RobotLoopOptions::Validate() const {
   RequirePositive(distance_gain, kSection, "distance_gain");
   RequireInRange(direct_goal_max_m, 0.1, 50.0, kSection, "direct_goal_max_m");
   RequireInRange(handover_m, 0.0, 5.0, kSection, "handover_m");
+  RequireInRange(localize_beyond_m, 0.0, 1000.0, kSection, "localize_beyond_m");
   if (localization != "mcl" && localization != "odometry") {
     throw OptionError(std::string(kSection) + ".localization: must be mcl or odometry, got '" +
                       localization + "'");

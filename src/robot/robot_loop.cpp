@@ -62,7 +62,8 @@ RobotLoop::Frame RobotLoop::Wants(double time) const {
 
 behavior::StandInLineInput RobotLoop::Sense(const RobotSensors& sensors, bool scripted,
                                             RobotCommands* commands, bool* cup_frame) {
-  localizer_.Update(sensors.odometry, &sensors.ranges, errand_.HoldsLocalization());
+  localizer_.Update(sensors.odometry, &sensors.ranges,
+                    errand_.HoldsLocalization(localizer_.Estimate()));
   behavior::StandInLineInput in;
   in.time = sensors.time;
   in.robot = localizer_.Estimate();

@@ -80,10 +80,12 @@ class Errand {
   // At the line: the line task, or the errand from standing in line to thanking. Localization
   // holds and perception serves the line only then.
   bool AtLine() const;
-  // Whether localization holds (robot::Localizer: the estimate carried on by odometry): at the
-  // line, but not while the line behaviour chooses its line or approaches it — an approach may
-  // cross a building, and only the map, not people, is around it.
-  bool HoldsLocalization() const;
+  // Whether localization holds (robot::Localizer: the estimate carried on by odometry) with the
+  // robot at `robot` (map): at the line — but while the line behaviour chooses its line or
+  // approaches it, only within config.loop.localize_beyond_m of a point of service. Farther, an
+  // approach may cross a building with only walls around, and dead reckoning drifts (0.6-0.9 m
+  // over generated approaches); nearer, the line's people fill the laser and the sonar.
+  bool HoldsLocalization(const Pose2& robot) const;
   // The camera the current state looks through.
   behavior::CoffeeCamera Camera() const;
   const behavior::StandInLine& Line() const;
@@ -98,6 +100,7 @@ class Errand {
   std::optional<behavior::CoffeeTask> coffee_;
   std::optional<ShortGoalRouter> router_;
   double sensing_timeout_s_ = 10.0;       // [s] RobotLoopOptions::sensing_timeout_s
+  double localize_beyond_m_ = 4.5;        // [m] RobotLoopOptions::localize_beyond_m
   std::optional<double> unsensed_since_;  // [s] sensing has failed since
   std::optional<std::string> lost_;       // the errand ended for lack of sensing: why
 };

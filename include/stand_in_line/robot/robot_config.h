@@ -45,6 +45,11 @@ struct RobotLoopOptions {
   // [m] a planned short goal is handed to the go-to-goal controller for its last this much (the
   // navigator's arrival tolerance is coarser than the behaviour's) or when the leg arrived.
   double handover_m = 0.3;
+  // [m] during the line behaviour's approach localization runs while the robot is farther than
+  // this from every point of service, and holds nearer (robot::Errand::HoldsLocalization).
+  // Chosen: the look distance (1.5 m) plus 3 m, where the first people of a line begin to fill
+  // the laser's view.
+  double localize_beyond_m = 4.5;
   // Where the robot believes it is: "mcl" (navigation::ParticleFilter on odometry, laser and
   // sonar against the map) or "odometry" (dead reckoning).
   std::string localization = "mcl";

@@ -342,7 +342,7 @@ void ErrandNode<Action>::OnTimer(const ros::TimerEvent& /*event*/) {
     if (d.failed) Finish(false, d.reason);
     return;
   }
-  io_->SetPhase(errand_->HoldsLocalization(),
+  io_->SetPhase(errand_->HoldsLocalization(in.sensing.robot),
                 errand_->Camera() == stand_in_line::behavior::CoffeeCamera::kStereo);
   const stand_in_line::behavior::ServicePoint& service = errand_->Task().services.at(service_);
   // A line that feeds several servers: which of the chosen line's are free (servers_free).
