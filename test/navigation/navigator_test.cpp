@@ -94,8 +94,10 @@ struct NavRun {
 };
 
 // Navigator -> BaseControl -> a base ramping at 0.5 m/s^2; the true pose is the estimate.
+// `estimate_offset`: the navigator's estimate is the truth shifted by this (a localization error).
 NavRun Navigate(const OccupancyMap& map, const std::vector<Circle>& people, Pose2 pose,
-                const Pose2& goal, NavigatorOptions options, double limit) {
+                const Pose2& goal, NavigatorOptions options, double limit,
+                const Eigen::Vector2d& estimate_offset = Eigen::Vector2d::Zero()) {
   Navigator nav(map, GridPlannerOptions{}, PathFollowerOptions{}, options);
   BaseControl guard{BaseControlOptions{}};
   GridPlannerOptions bare;  // clearance to walls only, for the measurement
@@ -108,7 +110,7 @@ NavRun Navigate(const OccupancyMap& map, const std::vector<Circle>& people, Pose
   for (double t = 0; t < limit; t += kDt) {
     NavigatorInput in;
     in.time = t;
-    in.pose = pose;
+    in.pose = {pose.x + estimate_offset.x(), pose.y + estimate_offset.y(), pose.yaw};
     in.readings = Sense(map, people, pose);
     in.base_blocked = blocked;
     const NavigatorOutput out = nav.Step(in);
@@ -191,6 +193,34 @@ TEST(Navigator, FailsWhenTheOnlyDoorwayStaysBlocked) {
   ASSERT_TRUE(run.failed);
   EXPECT_NE(run.failure.find("without a path"), std::string::npos) << run.failure;
   EXPECT_GT(run.min_gap_people, 0.05);
+}
+
+// A 0.95 m doorway (the generated sites' doors are 0.9-1.6 m): the jambs the laser and the sonar
+// see beside the way are the map's own walls, neither blocking the way nor marked to narrow it.
+OccupancyMap NarrowDoor() {
+  OccupancyMap map = TwoRooms(false);
+  for (int j = 1; j < 79; ++j) {
+    const bool door = j >= 20 && j < 39;  // y in [1.0, 1.95)
+    map.Set(60, j, door ? CellState::kFree : CellState::kOccupied);
+  }
+  return map;
+}
+
+TEST(Navigator, ThroughANarrowDoorwayWhoseJambsTheMapExplains) {
+  const OccupancyMap map = NarrowDoor();
+  const Pose2 goal{5.0, 1.5, 0.0};
+  // The estimate 8 cm off the truth, as MCL keeps it.
+  const Eigen::Vector2d error(0.0, 0.08);
+  const NavRun run = Navigate(map, {}, {1.0, 0.8, 0.0}, goal, NavigatorOptions{}, 200.0, error);
+  ASSERT_TRUE(run.arrived) << run.failure;
+  EXPECT_LT(run.time, 60.0);
+  // Taken for obstacles, the jambs close it.
+  NavigatorOptions blind;
+  blind.map_explained_m = 0.0;
+  blind.give_up_s = 20.0;
+  const NavRun closed = Navigate(map, {}, {1.0, 0.8, 0.0}, goal, blind, 200.0, error);
+  EXPECT_FALSE(closed.arrived && closed.time < run.time + 5.0)
+      << "the narrow door is as easy without the map's explanation: the test no longer tests it";
 }
 
 TEST(Navigator, SetGoalFailsForAnUnreachableGoal) {

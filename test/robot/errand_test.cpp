@@ -4,6 +4,7 @@
 
 #include "stand_in_line/robot/errand.h"
 
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -49,6 +50,52 @@ TEST(Errand, TheLineTaskIsAlwaysAtTheLineAndLooksThroughTheStereoPair) {
   EXPECT_EQ(*d.line_state, behavior::LineState::kApproach);
   EXPECT_FALSE(d.coffee_state.has_value());
   EXPECT_EQ(d.table_step, 0);
+}
+
+// With the site's map, a far view pose is a planned leg, a near one with a clear way is not;
+// localization runs during a far approach and holds near the line.
+TEST(Errand, WithTheMapAFarApproachIsPlannedAndLocalizes) {
+  static const navigation::OccupancyMap map =
+      navigation::OccupancyMap::Load(kSource + "/data/maps/foyer.yaml");
+  {
+    Errand errand(Errand::Kind::kLine, Config(), Kiosk(), &map);
+    const Pose2 far{20.0, 2.0, 0.0};  // 15 m west of the kiosk, past the pillar
+    const ErrandDecision d = errand.Step(At(0.0, far));
+    ASSERT_EQ(d.state, "approach");
+    EXPECT_TRUE(d.leg);
+    EXPECT_FALSE(errand.HoldsLocalization(far));
+    EXPECT_TRUE(errand.HoldsLocalization({31.0, 4.5, 0.0}));  // 3.9 m from the kiosk
+  }
+  {
+    // Starting next to its view pose with a clear way: driven directly (the view pose is the
+    // same from anywhere on the robot's side of the line).
+    Errand probe(Errand::Kind::kLine, Config(), Kiosk(), &map);
+    const ErrandDecision first = probe.Step(At(0.0, {31.0, 6.2, 0.0}));
+    ASSERT_TRUE(first.goal.has_value());
+    Errand errand(Errand::Kind::kLine, Config(), Kiosk(), &map);
+    const Pose2 near{first.goal->x - 0.8, first.goal->y + 0.3, 0.0};
+    const ErrandDecision d = errand.Step(At(0.0, near));
+    ASSERT_TRUE(d.goal.has_value());
+    EXPECT_LT(std::hypot(d.goal->x - first.goal->x, d.goal->y - first.goal->y), 0.05);
+    EXPECT_FALSE(d.leg);
+  }
+  // Without the map (the paper's Xavier, or a node without ~site) nothing is planned.
+  Errand bare(Errand::Kind::kLine, Config(), Kiosk());
+  EXPECT_FALSE(bare.Step(At(0.0, {20.0, 2.0, 0.0})).leg);
+}
+
+// The approach's time-out grows with the distance to its view pose (config/behavior.yaml:
+// approach_s 120 + approach_s_per_m 10).
+TEST(Errand, AFarApproachHasTimeForItsDistance) {
+  Errand errand(Errand::Kind::kLine, Config(), Kiosk());
+  const Pose2 far{10.0, 4.5, 0.0};  // ~25 m from the view pose beside the kiosk
+  ErrandDecision d = errand.Step(At(0.0, far));
+  ASSERT_EQ(d.state, "approach");
+  d = errand.Step(At(300.0, far));  // past 120 s, within 120 + 10 x 25
+  EXPECT_FALSE(d.failed) << d.reason;
+  d = errand.Step(At(400.0, far));
+  EXPECT_TRUE(d.failed);
+  EXPECT_NE(d.reason.find("approach: time-out after 3"), std::string::npos) << d.reason;
 }
 
 TEST(Errand, TheCoffeeErrandNavigatesALegAwayFromTheLineAndSeesNobodyThere) {
@@ -123,6 +170,7 @@ TEST(Errand, TheStatesTimeOutRunsWithoutSensing) {
   RobotConfig config = Config();
   config.loop.sensing_timeout_s = 1000.0;
   config.line.timeouts.approach_s = 3.0;
+  config.line.timeouts.approach_s_per_m = 0.0;  // no time for the distance on top
   Errand errand(Errand::Kind::kLine, config, Kiosk());
   ASSERT_EQ(errand.Step(At(0.0, {31.0, 6.2, 0.0})).state, "approach");
   ErrandDecision d;

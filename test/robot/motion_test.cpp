@@ -78,5 +78,44 @@ TEST(Motion, ALegIntoAWallFailsAndSaysSoOnce) {
   EXPECT_DOUBLE_EQ(out.velocity.v, 0.0);
 }
 
+// The router on the foyer map (data/maps/README.md): the foyer [14, 38] x [0, 7] with a pillar at
+// [19.7, 20.3] x [3.2, 3.8]; the corridor turn and the foyer doorway at x 28.4-29.8, y = 7.0-7.2.
+ShortGoalRouter MakeRouter() {
+  static const navigation::OccupancyMap map =
+      navigation::OccupancyMap::Load(kSource + "/data/maps/foyer.yaml");
+  return ShortGoalRouter(map, 0.305, 1.5, 0.3);
+}
+
+TEST(ShortGoalRouter, NearAndClearIsDirectFarOrBehindAnObstacleIsPlanned) {
+  ShortGoalRouter r = MakeRouter();
+  // 1 m across open floor: direct.
+  EXPECT_FALSE(r.Planned({30.0, 4.0, 0.0}, {31.0, 4.0, 0.0}, false, false));
+  // 5 m across open floor: planned.
+  EXPECT_TRUE(r.Planned({24.0, 4.0, 0.0}, {29.0, 4.0, 0.0}, false, false));
+  // 1.2 m, but through the pillar: planned.
+  EXPECT_TRUE(r.Planned({19.4, 3.5, 0.0}, {20.6, 3.5, 0.0}, false, false));
+  EXPECT_FALSE(r.StraightClear({19.4, 3.5, 0.0}, {20.6, 3.5, 0.0}));
+  EXPECT_TRUE(r.StraightClear({19.4, 2.5, 0.0}, {20.6, 2.5, 0.0}));
+  // From the corridor through the doorway's wall beside it, 1.2 m: planned.
+  EXPECT_TRUE(r.Planned({28.0, 7.6, 0.0}, {28.0, 6.4, 0.0}, false, false));
+}
+
+TEST(ShortGoalRouter, APlannedGoalIsHandedOverForGoodOnArrivalFailureOrNearness) {
+  ShortGoalRouter r = MakeRouter();
+  const Pose2 goal{29.0, 4.0, 0.0};
+  ASSERT_TRUE(r.Planned({24.0, 4.0, 0.0}, goal, false, false));
+  EXPECT_TRUE(r.Planned({26.0, 4.0, 0.0}, goal, false, false));   // on its way: still a leg
+  EXPECT_FALSE(r.Planned({26.5, 4.0, 0.0}, goal, true, false));   // the leg arrived
+  EXPECT_FALSE(r.Planned({24.0, 4.0, 0.0}, goal, false, false));  // the same goal stays direct
+  // A new goal (moved by more than 5 cm) is decided anew; the leg failing hands it over.
+  const Pose2 other{29.0, 5.0, 0.0};
+  ASSERT_TRUE(r.Planned({24.0, 4.0, 0.0}, other, false, false));
+  EXPECT_FALSE(r.Planned({25.0, 4.0, 0.0}, other, false, true));
+  // Within the hand-over distance of a new goal: direct from the start.
+  ShortGoalRouter q = MakeRouter();
+  ASSERT_TRUE(q.Planned({24.0, 4.0, 0.0}, goal, false, false));
+  EXPECT_FALSE(q.Planned({28.75, 4.0, 0.0}, goal, false, false));
+}
+
 }  // namespace
 }  // namespace stand_in_line::robot
