@@ -9,7 +9,7 @@ robot:
   plan_short_goals: true      # the behaviours' far or obstructed goals are planned (robot/motion.h)
   direct_goal_max_m: 1.5      # ... farther than this, or with a wall or table on the straight way
   handover_m: 0.3             # the last of a planned goal is driven directly
-  localize_beyond_m: 4.5      # in the approach, localization runs this far from a point of service
+  localize_beyond_m: 0.0      # in the approach, localization holds only this near a point of service
   localization: mcl           # mcl (particle filter, config/navigation.yaml) | odometry
   initial_spread_m: 0.10      # the filter starts spread around the known start pose
   initial_spread_rad: 0.05

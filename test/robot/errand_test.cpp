@@ -64,6 +64,14 @@ TEST(Errand, WithTheMapAFarApproachIsPlannedAndLocalizes) {
     ASSERT_EQ(d.state, "approach");
     EXPECT_TRUE(d.leg);
     EXPECT_FALSE(errand.HoldsLocalization(far));
+    EXPECT_FALSE(errand.HoldsLocalization({31.0, 4.5, 0.0}));  // the whole approach localizes
+  }
+  {
+    RobotConfig near_hold = Config();
+    near_hold.loop.localize_beyond_m = 4.5;
+    Errand errand(Errand::Kind::kLine, near_hold, Kiosk(), &map);
+    ASSERT_EQ(errand.Step(At(0.0, {20.0, 2.0, 0.0})).state, "approach");
+    EXPECT_FALSE(errand.HoldsLocalization({20.0, 2.0, 0.0}));
     EXPECT_TRUE(errand.HoldsLocalization({31.0, 4.5, 0.0}));  // 3.9 m from the kiosk
   }
   {

@@ -82,9 +82,8 @@ class Errand {
   bool AtLine() const;
   // Whether localization holds (robot::Localizer: the estimate carried on by odometry) with the
   // robot at `robot` (map): at the line — but while the line behaviour chooses its line or
-  // approaches it, only within config.loop.localize_beyond_m of a point of service. Farther, an
-  // approach may cross a building with only walls around, and dead reckoning drifts (0.6-0.9 m
-  // over generated approaches); nearer, the line's people fill the laser and the sonar.
+  // approaches it, only within config.loop.localize_beyond_m of a point of service (default 0:
+  // never). An approach may cross a building with only walls around, and dead reckoning drifts.
   bool HoldsLocalization(const Pose2& robot) const;
   // The camera the current state looks through.
   behavior::CoffeeCamera Camera() const;
@@ -100,7 +99,7 @@ class Errand {
   std::optional<behavior::CoffeeTask> coffee_;
   std::optional<ShortGoalRouter> router_;
   double sensing_timeout_s_ = 10.0;       // [s] RobotLoopOptions::sensing_timeout_s
-  double localize_beyond_m_ = 4.5;        // [m] RobotLoopOptions::localize_beyond_m
+  double localize_beyond_m_ = 0.0;        // [m] RobotLoopOptions::localize_beyond_m
   std::optional<double> unsensed_since_;  // [s] sensing has failed since
   std::optional<std::string> lost_;       // the errand ended for lack of sensing: why
 };

@@ -47,9 +47,10 @@ struct RobotLoopOptions {
   double handover_m = 0.3;
   // [m] during the line behaviour's approach localization runs while the robot is farther than
   // this from every point of service, and holds nearer (robot::Errand::HoldsLocalization).
-  // Chosen: the look distance (1.5 m) plus 3 m, where the first people of a line begin to fill
-  // the laser's view.
-  double localize_beyond_m = 4.5;
+  // Measured on the first 30-55 generated line scenarios: 0 (localize through the whole
+  // approach, hold from the first look) succeeded in 30 of 55 where 4.5 m succeeded in 25 and no
+  // hold at all in 17 of 30 like 0; dead reckoning drifts 0.6-0.9 m over a planned approach.
+  double localize_beyond_m = 0.0;
   // Where the robot believes it is: "mcl" (navigation::ParticleFilter on odometry, laser and
   // sonar against the map) or "odometry" (dead reckoning).
   std::string localization = "mcl";
