@@ -1,11 +1,13 @@
 #pragma once
 
 // The motion layer between the behaviour and base control: a behaviour's direct velocity passes
-// through; a short goal (a few metres: the view pose, places down the line) is driven by the
-// go-to-goal controller; a navigation leg (the errand's legs across the building) is planned and
-// followed by the navigator, which re-plans when the way is blocked. A leg whose goal moves by
-// more than kGoalMovedM / kGoalMovedRad is planned anew. The headless trials step this class; over
-// ROS the navigation node runs its legs (move_base) and the behaviour nodes its short goals.
+// through; a short goal (a few metres with a clear way: the view pose, places down the line) is
+// driven by the go-to-goal controller; a navigation leg (the errand's legs across the building,
+// and the behaviours' goals that ShortGoalRouter below decides to plan: far, or behind a wall or
+// a table) is planned and followed by the navigator, which re-plans when the way is blocked. A
+// leg whose goal moves by more than kGoalMovedM / kGoalMovedRad is planned anew. The headless
+// trials step this class; over ROS the navigation node runs its legs (move_base) and the
+// behaviour nodes their short goals.
 //
 // Frames: goals and the pose in the map frame, readings in base_link. No clock, no ROS.
 
