@@ -498,7 +498,15 @@ TEST(StandInLine, TimeOutsFailWithTheStateNamed) {
     const Trace t = Simulate(&f.world, &sil, 500);
     ASSERT_TRUE(t.last().failed) << t.States();
     EXPECT_EQ(t.last().reason.rfind("approach: time-out", 0), 0U) << t.last().reason;
-    EXPECT_NEAR(t.time.back(), f.options.timeouts.approach_s, 1.0);
+    // approach_s plus approach_s_per_m for each metre from the start to the view pose.
+    const std::optional<Pose2> view = t.FirstGoal(LineState::kApproach);
+    ASSERT_TRUE(view.has_value());
+    const double distance =  // the robot is stuck where it started
+        std::hypot(view->x - t.robot.front().x, view->y - t.robot.front().y);
+    EXPECT_GT(distance, 1.0);
+    EXPECT_NEAR(t.time.back(),
+                f.options.timeouts.approach_s + f.options.timeouts.approach_s_per_m * distance,
+                1.0);
   }
   {
     Fixture f;

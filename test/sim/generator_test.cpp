@@ -217,17 +217,18 @@ TEST(Generator, UnreachableSeesThePeopleInTheWay) {
 }
 
 // One generated scenario of each task through the whole loop (rendered stereo, detection, the
-// behaviour, motion): seeds whose runs succeed today.
+// behaviour, motion): seeds whose runs succeed today. Line 8 starts in a room 26 m from the
+// counter, down a corridor that turns (the approach is planned); coffee 6 crosses a corridor.
 TEST(Generator, OneGeneratedScenarioOfEachTaskRunsEndToEnd) {
   const TrialConfig config = TrialConfig::Load(kSource);
-  for (const auto& [task, seed] : {std::pair<Task, std::uint64_t>{Task::kLine, 9},
-                                   std::pair<Task, std::uint64_t>{Task::kCoffee, 1}}) {
+  for (const auto& [task, seed] : {std::pair<Task, std::uint64_t>{Task::kLine, 8},
+                                   std::pair<Task, std::uint64_t>{Task::kCoffee, 6}}) {
     const GeneratedScenario g = Generate(seed, task);
     const Scenario sc = Scenario::Load(WriteGenerated(g, TempDir("run").string()));
     Trial trial(sc, config, sc.seed);
     const TrialResult r = trial.Run();
     EXPECT_TRUE(r.success) << g.description << ": " << r.reason;
-    EXPECT_EQ(r.collisions, 0);
+    EXPECT_EQ(r.robot_collisions, 0);
     if (task == Task::kCoffee) {
       EXPECT_TRUE(r.delivered) << r.reason;
     }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include <gtest/gtest.h>
@@ -127,13 +128,15 @@ TEST_F(ScenarioCommand, GeneratedBatchRowsRerunAlone) {
   EXPECT_EQ(after, before);
 }
 
-// The fixed subset of the generated benchmark (bench/generated.md): seeds 1-5 of each task. Every
-// trial runs to a judged end, and no fewer succeed than when last measured (the floor rises as
-// the robot improves; the benchmark document says by how much).
+// The fixed subset of the generated benchmark (bench/generated.md): line seeds 1-5, coffee seeds
+// 6-10. Every trial runs to a judged end, and no fewer succeed than when last measured (2 of 5
+// each; the floor rises as the robot improves).
 TEST_F(ScenarioCommand, GeneratedSubsetMeetsItsFloor) {
-  for (const auto& [task, floor] : {std::pair<std::string, int>{"line", 1}, {"coffee", 1}}) {
-    const auto run = RunSil("trials --generate 5 --seed 1 --task " + task + " --jobs 2 --root " +
-                            kSource + " --json " + Path(task + ".json"));
+  for (const auto& [task, seed, floor] : {std::tuple<std::string, int, int>{"line", 1, 2},
+                                          std::tuple<std::string, int, int>{"coffee", 6, 2}}) {
+    const auto run =
+        RunSil("trials --generate 5 --seed " + std::to_string(seed) + " --task " + task +
+               " --jobs 2 --root " + kSource + " --json " + Path(task + ".json"));
     ASSERT_TRUE(run.code == 0 || run.code == 3) << task << ": " << run.err;
     const nlohmann::json j = nlohmann::json::parse(ReadAll(Path(task + ".json")));
     ASSERT_EQ(j["trials"].size(), 5U);

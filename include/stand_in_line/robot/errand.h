@@ -61,8 +61,9 @@ class Errand {
  public:
   enum class Kind { kLine, kCoffee };
   // Throws OptionError on bad options, std::invalid_argument on a bad task. With the site's `map`
-  // (and config.loop.plan_short_goals) the behaviours' short goals that need it are decided
-  // navigation legs (ShortGoalRouter, robot/motion.h); without, all are driven directly.
+  // (and config.loop.plan_short_goals) the line task's short goals that need it are decided
+  // navigation legs (ShortGoalRouter, robot/motion.h); without, all are driven directly. (The
+  // coffee errand's own legs are planned; its line part's goals are driven directly.)
   Errand(Kind kind, const RobotConfig& config, behavior::StandInLineTask task,
          const navigation::OccupancyMap* map = nullptr);
 
@@ -83,7 +84,9 @@ class Errand {
   // Whether localization holds (robot::Localizer: the estimate carried on by odometry) with the
   // robot at `robot` (map): at the line — but while the line behaviour chooses its line or
   // approaches it, only within config.loop.localize_beyond_m of a point of service (default 0:
-  // never). An approach may cross a building with only walls around, and dead reckoning drifts.
+  // never). The line task's approach may cross a building with only walls around, and dead
+  // reckoning drifts; the coffee errand's legs do that crossing (localized), so its line part,
+  // approach included, holds as it did.
   bool HoldsLocalization(const Pose2& robot) const;
   // The camera the current state looks through.
   behavior::CoffeeCamera Camera() const;
