@@ -29,6 +29,20 @@ Errand::Errand(Kind kind, const RobotConfig& config, behavior::StandInLineTask t
   }
 }
 
+namespace {
+
+// The states whose goals may be planned: all but taking the head. Its goal is the point of
+// service, the one spot people step onto: a planner moves a goal a person stands on to the
+// nearest free cell, which may lie beyond them, towards the servers, where the line behaviour
+// then has no way back behind them; driven directly the robot stops behind whoever took the
+// head and re-plans behind them. Measured on the 100 generated line scenarios:
+// keeping every goal at the line direct (take the head, enter, go to a server) cost 5 more
+// collisions and 4 more line cuts, as entering behind someone who took the head first was no
+// longer planned round them.
+bool RoutedState(behavior::LineState s) { return s != behavior::LineState::kTakeHead; }
+
+}  // namespace
+
 bool Errand::AtLine() const { return !coffee_ || behavior::AtLine(coffee_->state()); }
 
 bool Errand::HoldsLocalization(const Pose2& robot) const {
@@ -95,7 +109,8 @@ ErrandDecision Errand::Step(const ErrandInput& in) {
   ErrandDecision d = Decide(in);
   // The line task's goals only: the coffee errand's legs bring it to the counter, and routing its
   // short line goals was measured worse (8 of the first 40 generated errands against 10).
-  if (router_ && line_ && d.goal && !d.leg && !d.velocity) {
+  if (router_ && line_ && d.goal && !d.leg && !d.velocity && d.line_state &&
+      RoutedState(*d.line_state)) {
     d.leg =
         router_->Planned(in.sensing.robot, *d.goal, in.navigation_arrived, in.navigation_failed);
   }

@@ -92,6 +92,35 @@ TEST(Errand, WithTheMapAFarApproachIsPlannedAndLocalizes) {
   EXPECT_FALSE(bare.Step(At(0.0, {20.0, 2.0, 0.0})).leg);
 }
 
+// Only the goals that bring the robot to the line and along it are planned: taking the head
+// (like entering, moving up and going to a server) stays a direct goal even from beyond
+// direct_goal_max_m, as a person may step onto it at any moment.
+TEST(Errand, GoalsAtTheLineAreNeverLegs) {
+  static const navigation::OccupancyMap map =
+      navigation::OccupancyMap::Load(kSource + "/data/maps/foyer.yaml");
+  Errand errand(Errand::Kind::kLine, Config(), Kiosk(), &map);
+  ErrandDecision d = errand.Step(At(0.0, {31.0, 6.2, 0.0}));
+  ASSERT_EQ(d.state, "approach");
+  ASSERT_TRUE(d.goal.has_value());
+  const Pose2 view = *d.goal;
+  double t = 0;
+  for (int i = 0; i < 600 && d.state != "take_head"; ++i) {
+    t += 0.1;
+    ErrandInput in = At(t, view);
+    in.sensing.fresh_detection = true;  // nobody seen at the point of service
+    in.sensing.detection_time = t;
+    d = errand.Step(in);
+  }
+  ASSERT_EQ(d.state, "take_head");
+  // 3 m from the point of service, a leg had the goal been routed (farther than 1.5 m).
+  const Pose2 away{view.x - 3.0, view.y, view.yaw};
+  ASSERT_GT(std::hypot(34.9 - away.x, 4.5 - away.y), Config().loop.direct_goal_max_m);
+  d = errand.Step(At(t + 0.1, away));
+  ASSERT_EQ(d.state, "take_head");
+  ASSERT_TRUE(d.goal.has_value());
+  EXPECT_FALSE(d.leg);
+}
+
 // The approach's time-out grows with the distance to its view pose (config/behavior.yaml:
 // approach_s 120 + approach_s_per_m 10).
 TEST(Errand, AFarApproachHasTimeForItsDistance) {
