@@ -6,7 +6,7 @@ robot:
   turn_in_place_rad: 0.35
   heading_gain: 1.5
   distance_gain: 0.8
-  plan_short_goals: true      # far or obstructed goals to and along the line are planned (robot/motion.h)
+  plan_short_goals: true      # the line task's far or obstructed goals are planned (robot/motion.h)
   direct_goal_max_m: 1.5      # ... farther than this, or with a wall or table on the straight way
   handover_m: 0.3             # the last of a planned goal is driven directly
   localize_beyond_m: 0.0      # in the approach, localization holds only this near a point of service

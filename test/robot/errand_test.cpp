@@ -92,10 +92,9 @@ TEST(Errand, WithTheMapAFarApproachIsPlannedAndLocalizes) {
   EXPECT_FALSE(bare.Step(At(0.0, {20.0, 2.0, 0.0})).leg);
 }
 
-// Only the goals that bring the robot to the line and along it are planned: taking the head
-// (like entering, moving up and going to a server) stays a direct goal even from beyond
-// direct_goal_max_m, as a person may step onto it at any moment.
-TEST(Errand, GoalsAtTheLineAreNeverLegs) {
+// Taking the head stays a direct goal even from beyond direct_goal_max_m: its goal, the point of
+// service, is where a person may step at any moment.
+TEST(Errand, TakingTheHeadIsNeverALeg) {
   static const navigation::OccupancyMap map =
       navigation::OccupancyMap::Load(kSource + "/data/maps/foyer.yaml");
   Errand errand(Errand::Kind::kLine, Config(), Kiosk(), &map);

@@ -61,10 +61,9 @@ class Errand {
  public:
   enum class Kind { kLine, kCoffee };
   // Throws OptionError on bad options, std::invalid_argument on a bad task. With the site's `map`
-  // (and config.loop.plan_short_goals) the line task's goals on the way to the line and along it
-  // (choose a line, approach, move down the line) that need it are decided navigation legs
-  // (ShortGoalRouter, robot/motion.h); the goals at the line and, without the map, all goals are
-  // driven directly. (The
+  // (and config.loop.plan_short_goals) the line task's short goals that need it, all but taking
+  // the head, are decided navigation legs (ShortGoalRouter, robot/motion.h); the head's and,
+  // without the map, all goals are driven directly. (The
   // coffee errand's own legs are planned; its line part's goals are driven directly.)
   Errand(Kind kind, const RobotConfig& config, behavior::StandInLineTask task,
          const navigation::OccupancyMap* map = nullptr);

@@ -42,8 +42,8 @@ struct MotionOutput {
 };
 
 // Which short goals (the behaviours' goals that are not navigation legs: the view pose, places
-// down the line; the Errand keeps the goals at the line, the head, a place, a server, direct)
-// are planned: a goal farther than `direct_max_m`, or one whose
+// down the line, a place behind the end, a server; the Errand keeps the head's goal direct) are
+// planned: a goal farther than `direct_max_m`, or one whose
 // straight way from the robot crosses what the map's walls and furniture leave the robot's body
 // (its radius, no margin), is driven as a navigation leg — planned, followed and re-planned round
 // the people the sensors see — until the robot is within `handover_m` of it or the leg arrived;

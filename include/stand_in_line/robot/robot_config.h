@@ -37,11 +37,10 @@ struct RobotLoopOptions {
   // farther than this [m], or one whose straight way the robot's body would not clear on the map
   // (a wall, a table, a doorway's jamb), is driven as a navigation leg, planned round the map and
   // round the people the sensors see; nearer ones with a clear way by the go-to-goal controller.
-  // Chosen: 1.5 m is two places down a line (0.75 m apart). Only the goals that bring the robot
-  // to the line and along it (choosing a line, the approach, moving down the line) are
-  // considered; the goals at the line (the head, entering, moving up, a server) are always
-  // direct (robot/errand.cpp, RoutedState). plan_short_goals false drives them all directly
-  // (the paper's Xavier).
+  // Chosen: 1.5 m is two places down a line (0.75 m apart), so moving up and entering from
+  // beside the end stay direct while the approach across a room is planned. Taking the head is
+  // always direct (robot/errand.cpp, RoutedState: its goal is where people step).
+  // plan_short_goals false drives them all directly (the paper's Xavier).
   bool plan_short_goals = true;
   double direct_goal_max_m = 1.5;
   // [m] a planned short goal is handed to the go-to-goal controller for its last this much (the

@@ -38,7 +38,7 @@
 //                  trials' 0.1 s)
 //   ~site          the site file (robot/site.h), or a simulator scenario (its site is used):
 //                  coffee_task (required): its points of service are the counters; both: its map
-//                  routes the goals to and along the line (robot::ShortGoalRouter: a far one, or
+//                  routes the behaviour's short goals (robot::ShortGoalRouter: a far one, or
 //                  one whose straight way a wall or table blocks, goes to move_base as a leg).
 //                  Without it stand_in_line drives every goal directly
 //   ~move_base_wait_s  with ~site: [s] in [0, 600], wait for the move_base server at each leg
