@@ -86,7 +86,14 @@ void PanTiltNode::OnCommand(const sensor_msgs::JointState& command) {
 void PanTiltNode::OnTimer(const ros::TimerEvent& event) {
   (void)event;
   const ros::Time now = ros::Time::now();  // ROS time: follows /clock under use_sim_time
-  if (!last_step_.isZero() && now > last_step_) controller_->Step((now - last_step_).toSec());
+  // One joint_states per stamp: under use_sim_time the timer fires once per period of ROS time
+  // even when /clock moves in coarser steps (the sim's 0.1 s against 20 Hz here), so two
+  // callbacks can see the same time. A second message with that stamp would make
+  // robot_state_publisher send pan_link and tilt_link twice for one stamp (TF_REPEATED_DATA in
+  // every tf listener). Time going back (a replayed bag) starts over from the new time.
+  if (stepped_ && now == last_step_) return;
+  if (stepped_ && now > last_step_) controller_->Step((now - last_step_).toSec());
+  stepped_ = true;
   last_step_ = now;
   sensor_msgs::JointState state;
   state.header.stamp = now;

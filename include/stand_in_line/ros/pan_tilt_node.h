@@ -8,7 +8,8 @@
 //                     named; a target outside the limits is clamped with a warning)
 // Publishes:
 //   joint_states      sensor_msgs/JointState  the pan and tilt joints' positions [rad] and
-//                     velocities [rad/s], at ~config's rate_hz (for robot_state_publisher)
+//                     velocities [rad/s], at ~config's rate_hz (for robot_state_publisher);
+//                     one message per stamp (under use_sim_time, at most one per /clock step)
 // Parameters (private unless said; an unknown private one is an error):
 //   robot_description  (global, found by searchParam) the URDF; the joints' <limit> lower, upper
 //                      and velocity bound the motion
@@ -42,7 +43,8 @@ class PanTiltNode {
   std::string tilt_joint_;
   stand_in_line::control::PanTiltOptions options_;
   std::unique_ptr<stand_in_line::control::PanTiltController> controller_;
-  ros::Time last_step_;
+  ros::Time last_step_;   // the stamp of the last joint_states
+  bool stepped_ = false;  // last_step_ is set
   ros::Publisher joints_pub_;
   ros::Subscriber command_sub_;
   ros::Timer timer_;
