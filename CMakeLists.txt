@@ -15,7 +15,7 @@ endif()
 set(SIL_ROS_COMPONENTS
   roscpp std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs diagnostic_msgs
   actionlib actionlib_msgs move_base_msgs message_filters tf2_ros tf2_geometry_msgs rosbag cv_bridge
-  dynamic_reconfigure)
+  dynamic_reconfigure std_srvs)
 find_package(catkin REQUIRED COMPONENTS message_generation ${SIL_ROS_COMPONENTS})
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
@@ -227,6 +227,10 @@ if(CATKIN_ENABLE_TESTING)
   foreach(launch_file ${SIL_LAUNCH_FILES})
     roslaunch_add_file_check(${launch_file})
   endforeach()
+  # Every launch argument has doc= and a default (roslaunch --ros-args).
+  add_test(NAME launch_args_documented
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/launch_args.sh
+      ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   # The coffee-run wrapper ends when the sim dies at start-up (roslaunch alone hangs).
   add_test(NAME coffee_run_bad_scenario
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/coffee_run_bad_scenario.sh

@@ -41,9 +41,18 @@
   <depend>cv_bridge</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>libespeak-ng-dev</depend>
+  <depend>std_srvs</depend>
   <exec_depend>ros_base</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <!-- What a ROS user types: rosrun and roscd (rosbash), tf2's tools (view_frames, tf2_echo,
+       tf2_monitor), and rostopic echo / hz on every topic of the package: each message key
+       here maps to its C++ headers and its Python module (scripts/deps.sh), and these two are
+       the types on /tf and /clock. -->
+  <exec_depend>rosbash</exec_depend>
+  <exec_depend>tf2_tools</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>

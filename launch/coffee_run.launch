@@ -9,9 +9,12 @@
        ROS to a network.
          roslaunch stand_in_line coffee_run.launch [scenario:=...] [rviz:=true]
                    [realtime_factor:=1.0] -->
-  <arg name="scenario" default="$(find stand_in_line)/data/scenarios/coffee.yaml"/>
-  <arg name="rviz" default="false"/>
-  <arg name="realtime_factor" default="1.0"/>
+  <arg name="scenario" default="$(find stand_in_line)/data/scenarios/coffee.yaml"
+       doc="the simulator scenario (data/scenarios/*.yaml): the world, and the site whose counters the errand uses"/>
+  <arg name="rviz" default="false"
+       doc="true: open rviz with config/stand_in_line.rviz"/>
+  <arg name="realtime_factor" default="1.0"
+       doc="sim seconds per wall second, in [0, 1000] (0: as fast as possible)"/>
   <arg name="seed" default="-1" doc="-1: the scenario's seed"/>
   <arg name="order" default="true" doc="run order_coffee (false: send the goal yourself)"/>
 

@@ -8,10 +8,15 @@
        ROS to a network.
          roslaunch stand_in_line line_run.launch scenario:=$(rospack find stand_in_line)/data/scenarios/feeds.yaml
                    [line:=queue] [rviz:=true] [realtime_factor:=1.0] -->
-  <arg name="scenario" default="$(find stand_in_line)/data/scenarios/straight_3.yaml"/>
-  <arg name="line" default="" doc="the service point whose line to join ('': the first line)"/>
-  <arg name="rviz" default="false"/>
-  <arg name="realtime_factor" default="1.0"/>
+  <arg name="scenario" default="$(find stand_in_line)/data/scenarios/straight_3.yaml"
+       doc="the simulator scenario (data/scenarios/*.yaml): the world, and the site whose line to join"/>
+  <!-- Not empty: roslaunch lists an argument whose default is empty as required. -->
+  <arg name="line" default="(first)"
+       doc="the service point whose line to join ('(first)': the scenario's first line)"/>
+  <arg name="rviz" default="false"
+       doc="true: open rviz with config/stand_in_line.rviz"/>
+  <arg name="realtime_factor" default="1.0"
+       doc="sim seconds per wall second, in [0, 1000] (0: as fast as possible)"/>
   <arg name="seed" default="-1" doc="-1: the scenario's seed"/>
   <arg name="join" default="true" doc="run join_line (false: send the goal yourself)"/>
 
@@ -30,7 +35,7 @@
   <node pkg="stand_in_line" type="join_line" name="join_line" output="screen" required="true"
         if="$(arg join)">
     <param name="site" value="$(arg scenario)"/>
-    <param name="line" value="$(arg line)"/>
+    <param name="line" value="$(arg line)" unless="$(eval line == '(first)')"/>
   </node>
 
   <node pkg="rviz" type="rviz" name="rviz" if="$(arg rviz)"

@@ -6,9 +6,12 @@
        scripts/coffee_run.sh sources): export ROS_IP=127.0.0.1 first, unless you mean to open
        ROS to a network.
          roslaunch stand_in_line sim.launch [scenario:=...] [realtime_factor:=1.0] -->
-  <arg name="scenario" default="$(find stand_in_line)/data/scenarios/coffee.yaml"/>
-  <arg name="realtime_factor" default="1.0"/>
-  <arg name="camera_rate_hz" default="1.25"/>
+  <arg name="scenario" default="$(find stand_in_line)/data/scenarios/coffee.yaml"
+       doc="the simulator scenario (data/scenarios/*.yaml): the world, and the site whose map navigation uses"/>
+  <arg name="realtime_factor" default="1.0"
+       doc="sim seconds per wall second, in [0, 1000] (0: as fast as possible)"/>
+  <arg name="camera_rate_hz" default="1.25"
+       doc="[Hz] of sim time, the rendered stereo pair's rate (1.25: the paper's 800 ms cycle)"/>
   <arg name="seed" default="-1" doc="-1: the scenario's seed"/>
   <arg name="stereo_vision" default="true" doc="run the people detector on the rendered pair"/>
 

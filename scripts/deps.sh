@@ -7,6 +7,10 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
+# A message package's key maps to its C++ headers and to its Python module: the nodes build
+# against the one, and rostopic echo / hz, rosbag and rospy load the other (without it:
+# "Cannot load message class"). ros_base's Recommends (rosbash, the Python messages) are not
+# installed (--no-install-recommends): what users type is named here.
 declare -A APT=(
   [catkin]="catkin python3-catkin-pkg"
   [eigen]="libeigen3-dev"
@@ -24,19 +28,24 @@ declare -A APT=(
   [message_generation]="ros-message-generation"
   [message_runtime]="ros-message-runtime"
   [roscpp]="libroscpp-dev"
-  [std_msgs]="libstd-msgs-dev"
-  [geometry_msgs]="libgeometry-msgs-dev"
-  [sensor_msgs]="libsensor-msgs-dev"
-  [nav_msgs]="libnav-msgs-dev"
-  [visualization_msgs]="libvisualization-msgs-dev"
-  [diagnostic_msgs]="libdiagnostic-msgs-dev"
+  [std_msgs]="libstd-msgs-dev python3-std-msgs"
+  [geometry_msgs]="libgeometry-msgs-dev python3-geometry-msgs"
+  [sensor_msgs]="libsensor-msgs-dev python3-sensor-msgs"
+  [nav_msgs]="libnav-msgs-dev python3-nav-msgs"
+  [visualization_msgs]="libvisualization-msgs-dev python3-visualization-msgs"
+  [diagnostic_msgs]="libdiagnostic-msgs-dev python3-diagnostic-msgs"
   [actionlib]="libactionlib-dev"
-  [actionlib_msgs]="libactionlib-msgs-dev"
-  [move_base_msgs]="libmove-base-msgs-dev"
+  [actionlib_msgs]="libactionlib-msgs-dev python3-actionlib-msgs"
+  [move_base_msgs]="libmove-base-msgs-dev python3-move-base-msgs"
   [message_filters]="libmessage-filters-dev"
   [tf2_ros]="libtf2-ros-dev"
   [tf2_geometry_msgs]="libtf2-geometry-msgs-dev"
   [rosbag]="librosbag-dev python3-rosbag"
+  [std_srvs]="libstd-srvs-dev python3-std-srvs"
+  [tf2_msgs]="python3-tf2-msgs"
+  [rosgraph_msgs]="python3-rosgraph-msgs"
+  [rosbash]="rosbash"
+  [tf2_tools]="tf2-tools python3-numpy"
   [robot_state_publisher]="ros-robot-state-publisher"
   [rviz]="rviz"
   [xvfb]="xvfb xauth"
