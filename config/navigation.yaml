@@ -28,6 +28,12 @@ particle_filter:
   resample_threshold: 0.5
   recovery_alpha_slow: 0.0      # augmented MCL off
   recovery_alpha_fast: 0.0
+  global_particles: 5000        # global localization (the global_localization service)
+  global_converged_sigma_m: 0.5
+  global_converged_resamples: 20
+  global_min_effective_fraction: 0.1
+  global_jitter_m: 0.05
+  global_jitter_rad: 0.05
   update_min_distance_m: 0.05
   update_min_angle_rad: 0.05
   seed: 1

@@ -49,6 +49,12 @@ ParticleFilterOptions ParticleFilterOptions::Load(OptionReader& reader) {
   reader.Get("resample_threshold", &o.resample_threshold);
   reader.Get("recovery_alpha_slow", &o.recovery_alpha_slow);
   reader.Get("recovery_alpha_fast", &o.recovery_alpha_fast);
+  reader.Get("global_particles", &o.global_particles);
+  reader.Get("global_converged_sigma_m", &o.global_converged_sigma_m);
+  reader.Get("global_converged_resamples", &o.global_converged_resamples);
+  reader.Get("global_min_effective_fraction", &o.global_min_effective_fraction);
+  reader.Get("global_jitter_m", &o.global_jitter_m);
+  reader.Get("global_jitter_rad", &o.global_jitter_rad);
   reader.Get("update_min_distance_m", &o.update_min_distance_m);
   reader.Get("update_min_angle_rad", &o.update_min_angle_rad);
   int seed = static_cast<int>(o.seed);
@@ -88,6 +94,13 @@ void ParticleFilterOptions::Validate() const {
   RequireInRange(recovery_alpha_fast, 0.0, 1.0, kSection, "recovery_alpha_fast");
   RequireOption(recovery_alpha_fast == 0.0 || recovery_alpha_fast > recovery_alpha_slow, kSection,
                 "recovery_alpha_fast", "must be 0 or > recovery_alpha_slow", recovery_alpha_fast);
+  RequireInRange(global_particles, 1, 1000000, kSection, "global_particles");
+  RequirePositive(global_converged_sigma_m, kSection, "global_converged_sigma_m");
+  RequireInRange(global_converged_resamples, 1, 1000000, kSection, "global_converged_resamples");
+  RequireInRange(global_min_effective_fraction, 0.0, 1.0, kSection,
+                 "global_min_effective_fraction");
+  RequireNonNegative(global_jitter_m, kSection, "global_jitter_m");
+  RequireNonNegative(global_jitter_rad, kSection, "global_jitter_rad");
   RequireNonNegative(update_min_distance_m, kSection, "update_min_distance_m");
   RequireNonNegative(update_min_angle_rad, kSection, "update_min_angle_rad");
 }
@@ -179,6 +192,7 @@ void ParticleFilter::Initialize(const Pose2& pose, const Eigen::Vector3d& sigma)
   moved_d_ = moved_a_ = 0;
   updated_once_ = false;
   w_slow_ = w_fast_ = 0;
+  global_ = false;
 }
 
 Pose2 ParticleFilter::RandomFreePose() {
@@ -195,14 +209,17 @@ Pose2 ParticleFilter::RandomFreePose() {
 }
 
 void ParticleFilter::InitializeUniform() {
-  particles_.assign(options_.particles, Particle{});
+  const int n = std::max(options_.global_particles, options_.particles);
+  particles_.assign(n, Particle{});
   for (Particle& p : particles_) {
     p.pose = RandomFreePose();
-    p.weight = 1.0 / options_.particles;
+    p.weight = 1.0 / n;
   }
   moved_d_ = moved_a_ = 0;
   updated_once_ = false;
   w_slow_ = w_fast_ = 0;
+  global_ = true;
+  global_converged_ = 0;
 }
 
 void ParticleFilter::Predict(const Pose2& odom_prev, const Pose2& odom_now) {
@@ -304,7 +321,9 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
   }
   // Beam skipping: the weight of particles for which each beam lands near a wall.
   std::vector<char> use(nb, 1);
-  if (o.beam_skip_threshold > 0 && nb > 0) {
+  // Not while globally spread: the particles do not agree on where the robot is, and the beams
+  // that single out the true pose have the support of the few particles near it.
+  if (o.beam_skip_threshold > 0 && nb > 0 && !global_) {
     std::vector<double> support(nb, 0.0);
     for (int k = 0; k < m; ++k) {
       const float* d = &distances_[static_cast<std::size_t>(k) * nb];
@@ -329,9 +348,9 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
 
   // Log-likelihood of each particle, plus the log of its prior weight.
   log_weights_.resize(m);
+  log_priors_.resize(m);
   const double log_outside = std::log(o.outside_free_likelihood);
   double sum_beam_likelihood = 0.0;  // for augmented MCL: prior-weighted per-beam geometric mean
-  double best = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < m; ++k) {
     const Pose2& pose = particles_[k].pose;
     const float* d = &distances_[static_cast<std::size_t>(k) * nb];
@@ -344,21 +363,44 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
     }
     if (used > 0) sum_beam_likelihood += particles_[k].weight * std::exp(ll / used);
     if (!OnFree(pose.x, pose.y)) ll += log_outside;
-    log_weights_[k] = ll + std::log(std::max(particles_[k].weight, 1e-300));
-    best = std::max(best, log_weights_[k]);
+    log_weights_[k] = ll;
+    log_priors_[k] = std::log(std::max(particles_[k].weight, 1e-300));
   }
-  double total = 0.0;
-  for (int k = 0; k < m; ++k) {
-    particles_[k].weight = std::exp(log_weights_[k] - best);
-    total += particles_[k].weight;
-  }
-  double sum_sq = 0.0;
-  for (Particle& p : particles_) {
-    p.weight /= total;
-    sum_sq += p.weight * p.weight;
+  // Weights exp(beta * log-likelihood) * prior, normalized; returns N_eff.
+  auto weigh = [&](double beta) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (int k = 0; k < m; ++k) best = std::max(best, beta * log_weights_[k] + log_priors_[k]);
+    double total = 0.0;
+    for (int k = 0; k < m; ++k) {
+      particles_[k].weight = std::exp(beta * log_weights_[k] + log_priors_[k] - best);
+      total += particles_[k].weight;
+    }
+    double sum_sq = 0.0;
+    for (Particle& p : particles_) {
+      p.weight /= total;
+      sum_sq += p.weight * p.weight;
+    }
+    return 1.0 / sum_sq;
+  };
+  result.effective_particles = weigh(1.0);
+  // Globally spread, the particles are far apart for a likelihood this sharp: the few that
+  // happen to fit best would take all the weight, seldom near the truth. The likelihood is
+  // tempered (annealed particle filtering) with the largest beta in (0, 1] that keeps N_eff at
+  // global_min_effective_fraction of the set, so that hypotheses survive until motion tells
+  // them apart.
+  if (global_ && result.effective_particles < o.global_min_effective_fraction * m) {
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < 30; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (weigh(mid) >= o.global_min_effective_fraction * m) {
+        lo = mid;
+      } else {
+        hi = mid;
+      }
+    }
+    result.effective_particles = weigh(lo);
   }
   result.applied = true;
-  result.effective_particles = 1.0 / sum_sq;
 
   if (o.recovery_alpha_slow > 0 && used > 0) {
     if (w_slow_ == 0) {
@@ -379,17 +421,33 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
 
 void ParticleFilter::Resample() {
   const int m = static_cast<int>(particles_.size());
+  // A globally spread set (InitializeUniform) shrinks back to the tracking size once the
+  // estimate has converged; until then it keeps its size.
+  int out = m;
+  const bool was_global = global_;
+  if (global_) {
+    const PoseEstimate e = Estimate();
+    if (std::sqrt(e.covariance(0, 0) + e.covariance(1, 1)) < options_.global_converged_sigma_m) {
+      ++global_converged_;
+    } else {
+      global_converged_ = 0;
+    }
+    if (global_converged_ >= options_.global_converged_resamples) {
+      out = options_.particles;
+      global_ = false;
+    }
+  }
   const double inject = (options_.recovery_alpha_slow > 0 && w_slow_ > 0)
                             ? std::max(0.0, 1.0 - w_fast_ / w_slow_)
                             : 0.0;
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  std::vector<Particle> next(m);
-  // Low-variance (systematic) resampling: one random offset, m evenly spaced pointers.
-  const double step = 1.0 / m;
+  std::vector<Particle> next(out);
+  // Low-variance (systematic) resampling: one random offset, `out` evenly spaced pointers.
+  const double step = 1.0 / out;
   const double r = u01(rng_) * step;
   double c = particles_[0].weight;
   int i = 0;
-  for (int k = 0; k < m; ++k) {
+  for (int k = 0; k < out; ++k) {
     const double u = r + k * step;
     while (u > c && i < m - 1) c += particles_[++i].weight;
     next[k].pose = particles_[i].pose;
@@ -398,6 +456,16 @@ void ParticleFilter::Resample() {
   if (inject > 0) {
     for (Particle& p : next) {
       if (u01(rng_) < inject) p.pose = RandomFreePose();
+    }
+  }
+  // Globally spread, copies of one particle are jittered apart (regularized resampling) so that
+  // the set explores around the hypotheses it keeps rather than repeating them.
+  if (was_global) {
+    std::normal_distribution<double> n01(0.0, 1.0);
+    for (Particle& p : next) {
+      p.pose.x += options_.global_jitter_m * n01(rng_);
+      p.pose.y += options_.global_jitter_m * n01(rng_);
+      p.pose.yaw = WrapAngle(p.pose.yaw + options_.global_jitter_rad * n01(rng_));
     }
   }
   particles_.swap(next);

@@ -76,6 +76,7 @@ Localizer::Localizer(const navigation::OccupancyMap& map, navigation::ParticleFi
 
 void Localizer::Initialize(const Pose2& pose, const Eigen::Vector3d& sigma) {
   if (filter_) filter_->Initialize(pose, sigma);
+  uniform_on_release_ = false;
   if (held_) {
     anchor_ = pose;
     anchor_odometry_ = odometry_;
@@ -83,7 +84,12 @@ void Localizer::Initialize(const Pose2& pose, const Eigen::Vector3d& sigma) {
 }
 
 void Localizer::InitializeUniform() {
-  if (filter_) filter_->InitializeUniform();
+  if (!filter_) return;
+  if (held_) {
+    uniform_on_release_ = true;
+    return;
+  }
+  filter_->InitializeUniform();
 }
 
 void Localizer::Update(const Pose2& odometry, const RangeReadings* readings, bool hold) {
@@ -98,7 +104,12 @@ void Localizer::Update(const Pose2& odometry, const RangeReadings* readings, boo
   } else if (!hold && held_) {
     const Pose2 here = EstimateAt(odometry);
     held_ = false;
-    if (filter_) filter_->Initialize(here, spread_);
+    if (filter_ && uniform_on_release_) {
+      filter_->InitializeUniform();
+    } else if (filter_) {
+      filter_->Initialize(here, spread_);
+    }
+    uniform_on_release_ = false;
   }
   if (filter_ && !held_) {
     filter_->Predict(odometry_, odometry);

@@ -3,8 +3,10 @@
 #include <cmath>
 #include <vector>
 
+#include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/Twist.h>
 #include <move_base_msgs/MoveBaseActionGoal.h>
+#include <nav_msgs/MapMetaData.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
@@ -38,6 +40,8 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   map_frame_ = params.Get<std::string>("map_frame", "map");
   transform_tolerance_s_ = params.GetInRange<double>("transform_tolerance_s", 0.1, 0.0, 5.0);
   readings_timeout_s_ = params.GetInRange<double>("readings_timeout_s", 0.5, 0.01, 10.0);
+  particlecloud_period_s_ =
+      params.GetInRange<double>("particlecloud_period_s", particlecloud_period_s_, 0.01, 60.0);
   stand_in_line::robot::OdometryGateOptions gate;
   gate.max_speed_m_s =
       params.GetInRange<double>("max_odom_speed_m_s", gate.max_speed_m_s, 0.01, 100.0);
@@ -79,10 +83,17 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("move_base/current_goal", 1, true);
   cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
   simple_goal_pub_ = nh.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
+  particles_pub_ = nh.advertise<geometry_msgs::PoseArray>("particlecloud", 2);
+  metadata_pub_ = nh.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
   std_msgs::Header header;
   header.frame_id = map_frame_;
   header.stamp = ros::Time::now();
-  map_pub_.publish(ToRos(map_, header));
+  grid_ = ToRos(map_, header);
+  map_pub_.publish(grid_);
+  metadata_pub_.publish(grid_.info);
+  static_map_srv_ = nh.advertiseService("static_map", &NavigationNode::OnStaticMap, this);
+  global_srv_ =
+      nh.advertiseService("global_localization", &NavigationNode::OnGlobalLocalization, this);
 
   odom_sub_ = nh.subscribe("odom", 10, &NavigationNode::OnOdom, this);
   hold_sub_ = nh.subscribe("navigation/hold_localization", 10, &NavigationNode::OnHold, this);
@@ -136,6 +147,9 @@ void NavigationNode::OnOdom(const nav_msgs::Odometry& odom) {
   pose.pose.pose = ToRos(estimate_);
   pose.pose.covariance = PoseCovarianceToRos(localizer_->Covariance());
   pose_pub_.publish(pose);
+  if (odom.header.stamp >= next_particlecloud_ || odom.header.stamp < last_particlecloud_) {
+    PublishParticles(odom.header.stamp);
+  }
 
   // map -> odom = estimate * odom^-1, as AMCL publishes it (future-dated by the tolerance).
   tf_broadcaster_.sendTransform(TransformToRos(
@@ -171,6 +185,42 @@ void NavigationNode::OnInitialPose(const geometry_msgs::PoseWithCovarianceStampe
   estimate_ = localizer_->Estimate();
   initial_pose_ = pose;
   ROS_INFO("navigation: initial pose (%.2f, %.2f, %.2f)", pose.x, pose.y, pose.yaw);
+}
+
+bool NavigationNode::OnGlobalLocalization(std_srvs::Empty::Request& request,
+                                          std_srvs::Empty::Response& response) {
+  (void)request;
+  (void)response;
+  localizer_->InitializeUniform();
+  if (localizer_->Held()) {
+    ROS_INFO("navigation: global localization: the particles spread when the hold ends");
+  } else {
+    estimate_ = localizer_->Estimate();
+    ROS_INFO("navigation: global localization: %zu particles over the map's free cells",
+             localizer_->Filter()->Particles().size());
+  }
+  PublishParticles(ros::Time::now());
+  return true;
+}
+
+bool NavigationNode::OnStaticMap(nav_msgs::GetMap::Request& request,
+                                 nav_msgs::GetMap::Response& response) {
+  (void)request;
+  response.map = grid_;
+  return true;
+}
+
+void NavigationNode::PublishParticles(const ros::Time& stamp) {
+  last_particlecloud_ = stamp;
+  next_particlecloud_ = stamp + ros::Duration(particlecloud_period_s_);
+  if (particles_pub_.getNumSubscribers() == 0 || !localizer_->Filter()) return;
+  geometry_msgs::PoseArray cloud;
+  cloud.header.stamp = stamp;
+  cloud.header.frame_id = map_frame_;
+  const auto& particles = localizer_->Filter()->Particles();
+  cloud.poses.reserve(particles.size());
+  for (const auto& p : particles) cloud.poses.push_back(ToRos(p.pose));
+  particles_pub_.publish(cloud);
 }
 
 void NavigationNode::OnSimpleGoal(const geometry_msgs::PoseStamped& goal) {

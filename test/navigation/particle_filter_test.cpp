@@ -177,6 +177,78 @@ TEST(ParticleFilter, ConvergesFromASpreadStartAndStaysConverged) {
   }
 }
 
+// A room 8 m x 6 m (free x in [0, 8], y in [0, 6]) with what makes a place recognizable: a
+// pillar, a box against the north wall and an alcove in the east wall.
+OccupancyMap Room() {
+  const Eigen::Vector3d origin(-0.5, -0.5, 0.0);
+  OccupancyMap map(180, 140, kRes, origin, CellState::kOccupied);
+  for (int j = 0; j < map.Height(); ++j) {
+    for (int i = 0; i < map.Width(); ++i) {
+      const Eigen::Vector2d c = map.CellCenter(i, j);
+      const bool room = c.x() > 0 && c.x() < 8 && c.y() > 0 && c.y() < 6;
+      const bool alcove = c.x() >= 8 && c.x() < 8.8 && c.y() > 1.0 && c.y() < 2.2;
+      const bool pillar = std::hypot(c.x() - 5.0, c.y() - 2.0) < 0.3;
+      const bool box = c.x() > 1.0 && c.x() < 2.2 && c.y() > 5.2;
+      if ((room || alcove) && !pillar && !box) map.Set(i, j, CellState::kFree);
+    }
+  }
+  return map;
+}
+
+// Global localization (amcl's global_localization): a filter started at a wrong pose (4 m off,
+// facing the other way) is lost; spread uniformly over the free floor it finds the robot again
+// as it drives and turns, and the set returns to the tracking size.
+TEST(ParticleFilter, GlobalLocalizationRecoversFromAWrongStart) {
+  const OccupancyMap map = Room();
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    ParticleFilterOptions options;
+    options.seed = seed;
+    ParticleFilter filter(map, options);
+    filter.Initialize({6.0, 4.5, M_PI}, Eigen::Vector3d(0.1, 0.1, 0.05));
+    std::mt19937 rng(200 + seed);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    Pose2 truth{1.5, 1.2, 0.0}, odom{0.0, 0.0, 0.0};
+    auto step = [&](double d, double a) {
+      truth = Compose(truth, {d, 0.0, a});
+      const Pose2 prev = odom;
+      odom = Compose(odom, {d + 0.02 * std::sqrt(d) * n01(rng), 0.0,
+                            a + 0.03 * std::sqrt(std::abs(a)) * n01(rng)});
+      filter.Predict(prev, odom);
+      filter.Update(Sense(map, {}, truth, &rng));
+    };
+    auto error = [&] {
+      const Pose2 e = filter.Estimate().pose;
+      return std::hypot(e.x - truth.x, e.y - truth.y);
+    };
+    for (int k = 0; k < 20; ++k) step(0.05, 0.0);  // 1 m east
+    ASSERT_GT(error(), 2.0) << "seed " << seed << ": the wrong start should leave it lost";
+
+    filter.InitializeUniform();
+    ASSERT_EQ(static_cast<int>(filter.Particles().size()), options.global_particles);
+    double min_x = 1e9, max_x = -1e9, min_y = 1e9, max_y = -1e9;
+    for (const Particle& p : filter.Particles()) {
+      EXPECT_EQ(map.StateAt({p.pose.x, p.pose.y}), CellState::kFree);
+      min_x = std::min(min_x, p.pose.x);
+      max_x = std::max(max_x, p.pose.x);
+      min_y = std::min(min_y, p.pose.y);
+      max_y = std::max(max_y, p.pose.y);
+    }
+    EXPECT_LT(min_x, 0.3);  // over the whole room
+    EXPECT_GT(max_x, 7.7);
+    EXPECT_LT(min_y, 0.3);
+    EXPECT_GT(max_y, 5.7);
+
+    // A turn in place to look around, then 2.5 m east, a quarter turn and 2.5 m north.
+    for (int k = 0; k < 40; ++k) step(0.0, M_PI / 20);
+    for (int k = 0; k < 50; ++k) step(0.05, 0.0);
+    for (int k = 0; k < 10; ++k) step(0.0, M_PI / 20);
+    for (int k = 0; k < 50; ++k) step(0.05, 0.0);
+    EXPECT_LT(error(), 0.2) << "seed " << seed;
+    EXPECT_LT(std::abs(WrapAngle(filter.Estimate().pose.yaw - truth.yaw)), 0.1) << "seed " << seed;
+    EXPECT_EQ(static_cast<int>(filter.Particles().size()), options.particles) << "seed " << seed;
+  }
+}
+
 TEST(ParticleFilter, PeopleNotOnTheMapDoNotBreakTracking) {
   const OccupancyMap map = Corridor();
   // Three people standing in the corridor (the robot passes beside them; 0.2 m body radius).

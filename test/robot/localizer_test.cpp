@@ -84,6 +84,36 @@ TEST(Localizer, AnInitialPoseWhileHeldMovesTheAnchor) {
   EXPECT_NEAR(l.Estimate().y, 5.0, 1e-12);
 }
 
+TEST(Localizer, GlobalLocalizationSpreadsOverTheFloorAndWaitsForTheHoldToEnd) {
+  const navigation::ParticleFilterOptions options = FewParticles();
+  Localizer l(Foyer(), options, true, kSpread);
+  l.Initialize({31.0, 6.2, 0.0}, kSpread);
+  l.Update({0.0, 0.0, 0.0}, nullptr, false);
+  l.InitializeUniform();
+  ASSERT_EQ(static_cast<int>(l.Filter()->Particles().size()), options.global_particles);
+  // Over the whole foyer, not around the old estimate.
+  const Eigen::Matrix3d spread = l.Covariance();
+  EXPECT_GT(std::sqrt(spread(0, 0) + spread(1, 1)), 5.0);
+
+  // In line (held): the estimate stays on odometry; the spread comes when the hold ends.
+  Localizer held(Foyer(), options, true, kSpread);
+  held.Initialize({31.0, 6.2, 0.0}, kSpread);
+  held.Update({0.0, 0.0, 0.0}, nullptr, true);
+  held.InitializeUniform();
+  held.Update({0.1, 0.0, 0.0}, nullptr, true);
+  EXPECT_NEAR(held.Estimate().x, held.EstimateAt({0.1, 0.0, 0.0}).x, 1e-12);
+  EXPECT_LT(std::abs(held.Estimate().x - 31.1), 0.3);
+  held.Update({0.1, 0.0, 0.0}, nullptr, false);
+  EXPECT_EQ(static_cast<int>(held.Filter()->Particles().size()), options.global_particles);
+  // A pose given afterwards (initialpose) wins over a pending spread.
+  Localizer given(Foyer(), options, true, kSpread);
+  given.Update({0.0, 0.0, 0.0}, nullptr, true);
+  given.InitializeUniform();
+  given.Initialize({31.0, 6.2, 0.0}, kSpread);
+  given.Update({0.0, 0.0, 0.0}, nullptr, false);
+  EXPECT_EQ(static_cast<int>(given.Filter()->Particles().size()), options.particles);
+}
+
 // One corrupt reading (x = 1e300) is refused; the estimate stays finite and where it was, and the
 // odometry that follows moves it on.
 TEST(OdometryGate, RefusesWhatTheBaseCannotDoAndKeepsTheEstimate) {

@@ -2,20 +2,27 @@
 // latched, map -> odom is on tf, a move_base goal 1 m ahead of the start is reached (the action
 // succeeds and the estimate and odometry agree it is there), with a plan on `plan`. Run by
 // test/ros/navigation.test (data/scenarios/empty.yaml: start (31.0, 6.2, 0), free to the east).
+// Then amcl's and map_server's interfaces: particlecloud, global_localization (the particles
+// spread over the map's free cells), initialpose bringing them back, map_metadata, static_map.
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
 #include <actionlib/client/simple_action_client.h>
+#include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <gtest/gtest.h>
 #include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/GetMap.h>
+#include <nav_msgs/MapMetaData.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
+#include <std_srvs/Empty.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -133,6 +140,78 @@ TEST(Navigation, MapTfAndAMoveBaseGoal) {
       30.0))
       << "the 2D Nav Goal was not reached: at " << pose->pose.pose.position.x << ", "
       << pose->pose.pose.position.y;
+}
+
+TEST(Navigation, AmclAndMapServerInterfaces) {
+  ros::NodeHandle nh;
+  std::optional<nav_msgs::OccupancyGrid> map;
+  std::optional<nav_msgs::MapMetaData> metadata;
+  std::optional<geometry_msgs::PoseArray> cloud;
+  auto map_sub = nh.subscribe<nav_msgs::OccupancyGrid>(
+      "map", 1, [&](const nav_msgs::OccupancyGridConstPtr& m) { map = *m; });
+  auto metadata_sub = nh.subscribe<nav_msgs::MapMetaData>(
+      "map_metadata", 1, [&](const nav_msgs::MapMetaDataConstPtr& m) { metadata = *m; });
+  auto cloud_sub = nh.subscribe<geometry_msgs::PoseArray>(
+      "particlecloud", 1, [&](const geometry_msgs::PoseArrayConstPtr& m) { cloud = *m; });
+  ASSERT_TRUE(SpinUntil([&] { return map && metadata && cloud; }, 30.0))
+      << "map " << map.has_value() << " map_metadata " << metadata.has_value() << " particlecloud "
+      << cloud.has_value();
+  EXPECT_EQ(metadata->width, map->info.width);
+  EXPECT_EQ(metadata->height, map->info.height);
+  EXPECT_FLOAT_EQ(metadata->resolution, map->info.resolution);
+  EXPECT_EQ(cloud->header.frame_id, "map");
+  EXPECT_EQ(cloud->poses.size(), 300u);  // config/navigation.yaml: particles
+
+  ASSERT_TRUE(ros::service::waitForService("static_map", ros::Duration(10.0)));
+  nav_msgs::GetMap get_map;
+  ASSERT_TRUE(ros::service::call("static_map", get_map));
+  EXPECT_EQ(get_map.response.map.info.width, map->info.width);
+  EXPECT_EQ(get_map.response.map.data, map->data);
+
+  // global_localization: 5000 particles (particle_filter.global_particles) on free cells all
+  // over the foyer (40 m x 22 m), not around the robot.
+  ASSERT_TRUE(ros::service::waitForService("global_localization", ros::Duration(10.0)));
+  std_srvs::Empty empty;
+  cloud.reset();
+  ASSERT_TRUE(ros::service::call("global_localization", empty));
+  ASSERT_TRUE(SpinUntil([&] { return cloud && cloud->poses.size() == 5000u; }, 10.0))
+      << "no particlecloud of 5000 after global_localization";
+  double min_x = 1e9, max_x = -1e9, min_y = 1e9, max_y = -1e9;
+  int off_free = 0;
+  const auto& info = map->info;
+  for (const auto& p : cloud->poses) {
+    min_x = std::min(min_x, p.position.x);
+    max_x = std::max(max_x, p.position.x);
+    min_y = std::min(min_y, p.position.y);
+    max_y = std::max(max_y, p.position.y);
+    const int i =
+        static_cast<int>(std::floor((p.position.x - info.origin.position.x) / info.resolution));
+    const int j =
+        static_cast<int>(std::floor((p.position.y - info.origin.position.y) / info.resolution));
+    const bool inside =
+        i >= 0 && j >= 0 && i < static_cast<int>(info.width) && j < static_cast<int>(info.height);
+    if (!inside || map->data[static_cast<size_t>(j) * info.width + i] != 0) ++off_free;
+  }
+  EXPECT_EQ(off_free, 0) << "particles off the map's free cells";
+  EXPECT_GT(max_x - min_x, 25.0);
+  EXPECT_GT(max_y - min_y, 12.0);
+
+  // rviz's 2D Pose Estimate brings them back around one pose, at the tracking size.
+  auto initial_pub = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("initialpose", 1);
+  ASSERT_TRUE(SpinUntil([&] { return initial_pub.getNumSubscribers() > 0; }, 10.0));
+  geometry_msgs::PoseWithCovarianceStamped initial;
+  initial.header.frame_id = "map";
+  initial.header.stamp = ros::Time::now();
+  initial.pose.pose.position.x = 32.0;
+  initial.pose.pose.position.y = 6.0;
+  initial.pose.pose.orientation.w = 1.0;
+  cloud.reset();
+  initial_pub.publish(initial);
+  ASSERT_TRUE(SpinUntil([&] { return cloud && cloud->poses.size() == 300u; }, 10.0))
+      << "the particlecloud did not come back to 300 after initialpose";
+  for (const auto& p : cloud->poses) {
+    EXPECT_LT(std::hypot(p.position.x - 32.0, p.position.y - 6.0), 1.0);
+  }
 }
 
 }  // namespace

@@ -108,6 +108,28 @@ struct ParticleFilterOptions {
   double recovery_alpha_slow = 0.0;
   double recovery_alpha_fast = 0.0;
 
+  // Global localization (InitializeUniform, e.g. amcl's global_localization service): this many
+  // particles are spread uniformly over the free cells (chosen: amcl's max_particles default;
+  // 300 over a 40 m x 22 m floor would leave a particle per ~3 m^2 and no yaw near the truth).
+  // The set keeps its size while the estimate is spread, and resampling returns it to
+  // `particles` once sqrt(var x + var y) of the estimate has stayed below
+  // global_converged_sigma_m for global_converged_resamples resamplings in a row (chosen: twice
+  // the tracking sigma of a converged filter, ~0.25 m in test/navigation/particle_filter_test.cpp;
+  // and about a metre of travel at one resampling per 5 cm, so that a corridor's mirror-image
+  // places, alike to the sonar ring for a moment, are told apart before the set commits).
+  int global_particles = 5000;
+  double global_converged_sigma_m = 0.5;
+  int global_converged_resamples = 20;
+  // While globally spread the likelihood is tempered to keep N_eff at this fraction of the set
+  // (annealed particle filtering; without it the first scan hands all the weight to the few
+  // particles that happen to fit best, seldom the truth: measured in particle_filter_test), beam
+  // skipping is off, and resampled copies are jittered by these standard deviations (chosen:
+  // about the spacing of 5000 particles over a corridor's 30 m^2 and a tenth of the laser's
+  // 30 deg strip). Chosen: 0.1.
+  double global_min_effective_fraction = 0.1;
+  double global_jitter_m = 0.05;    // [m]
+  double global_jitter_rad = 0.05;  // [rad]
+
   // Skip an Update unless the odometry moved at least this far or turned this much since the last
   // one (AMCL's update_min_d / update_min_a, chosen smaller for a 20 cm/s robot).
   double update_min_distance_m = 0.05;
@@ -150,7 +172,9 @@ class ParticleFilter {
   void Initialize(const Pose2& pose);
   // Gaussian spread around `pose` with standard deviations (x [m], y [m], yaw [rad]), all >= 0.
   void Initialize(const Pose2& pose, const Eigen::Vector3d& sigma);
-  // Uniform over the map's free cells, uniform yaw (global localization).
+  // Uniform over the map's free cells, uniform yaw (global localization): max(global_particles,
+  // particles) of them, back to `particles` at the first resampling after the estimate has
+  // converged (global_converged_sigma_m).
   void InitializeUniform();
 
   // Moves every particle by the odometry motion from `odom_prev` to `odom_now` (odom frame) with
@@ -193,7 +217,10 @@ class ParticleFilter {
   double moved_d_ = 0, moved_a_ = 0;  // odometry motion since the last applied update
   bool updated_once_ = false;
   double w_slow_ = 0, w_fast_ = 0;
-  std::vector<double> log_weights_;  // scratch
+  bool global_ = false;              // spread by InitializeUniform, not yet converged
+  int global_converged_ = 0;         // resamplings in a row with the estimate converged
+  std::vector<double> log_weights_;  // scratch: log-likelihood per particle
+  std::vector<double> log_priors_;   // scratch: log of the weight before the update
   std::vector<float> distances_;     // scratch: particle-major end-point distances [m]
 };
 

@@ -71,7 +71,9 @@ class Localizer {
   // The robot stands at `pose` (map frame), known to within `sigma` (x, y, yaw): the filter
   // restarts around it (and, while held, the dead reckoning from it).
   void Initialize(const Pose2& pose, const Eigen::Vector3d& sigma);
-  // Spreads the particles over the map's free floor (global localization).
+  // Spreads the particles over the map's free floor (global localization; ParticleFilter::
+  // InitializeUniform). While held, the estimate stays on odometry and the spread is made when the
+  // hold ends (instead of the restart around the held estimate).
   void InitializeUniform();
 
   // One cycle: odometry now; `readings` (nullptr: no fresh ones) correct the filter; `hold`:
@@ -99,7 +101,8 @@ class Localizer {
   bool started_ = false;  // an odometry reading has come
   Pose2 odometry_;        // the last one
   bool held_ = false;
-  Pose2 anchor_;  // the estimate when the hold began (map), and odometry then
+  bool uniform_on_release_ = false;  // InitializeUniform came while held
+  Pose2 anchor_;                     // the estimate when the hold began (map), and odometry then
   Pose2 anchor_odometry_;
 };
 

@@ -37,6 +37,17 @@
 //                as move_base names it (rviz's Goal display)
 //   cmd_vel      geometry_msgs/Twist     only while a goal is active (to base_control); one zero
 //                                        Twist when the goal ends
+//   particlecloud  geometry_msgs/PoseArray  the filter's particles (frame map), every
+//                ~particlecloud_period_s of ROS time with the odometry and after
+//                global_localization, while someone subscribes (amcl's topic)
+//   map_metadata nav_msgs/MapMetaData    latched: the map's size, resolution and origin
+// Services (amcl's and map_server's):
+//   global_localization  std_srvs/Empty  spreads the particles uniformly over the map's free cells
+//                (ParticleFilter::InitializeUniform: ~config's particle_filter.global_particles,
+//                back to particle_filter.particles once converged); the robot must move for them
+//                to converge. While navigation/hold_localization is true it takes effect when the
+//                hold ends.
+//   static_map   nav_msgs/GetMap         the map, as published on `map`
 // Action server:
 //   move_base    move_base_msgs/MoveBaseAction  target_pose in frame map (or one tf can transform
 //                to map); succeeds on arrival (the robot faces the goal's yaw), aborts with the
@@ -52,6 +63,7 @@
 //   ~sonars              in [0, 64] (24), ~base_frame ("base_link"), ~odom_frame ("odom"),
 //                        ~map_frame ("map")
 //   ~transform_tolerance_s  [s] in [0, 5] (0.1)
+//   ~particlecloud_period_s  [s] in [0.01, 60] (0.5)
 //   ~readings_timeout_s  [s] in [0.01, 10]: range readings older than this are not used by the
 //                        filter (0.5)
 //   ~max_odom_speed_m_s, ~max_odom_turn_rad_s  in [0.01, 100]: the fastest odometry believed
@@ -67,9 +79,12 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/GetMap.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
+#include <std_srvs/Empty.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
@@ -96,6 +111,9 @@ class NavigationNode {
   void StepNavigator(const ros::Time& stamp);
   void Stop();
   void PublishPlan(const ros::Time& stamp);
+  bool OnGlobalLocalization(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
+  bool OnStaticMap(nav_msgs::GetMap::Request& request, nav_msgs::GetMap::Response& response);
+  void PublishParticles(const ros::Time& stamp);
 
   stand_in_line::navigation::OccupancyMap map_;
   stand_in_line::navigation::NavigationOptions options_;
@@ -107,6 +125,9 @@ class NavigationNode {
   std::string base_frame_, odom_frame_, map_frame_;
   double transform_tolerance_s_ = 0.1;
   double readings_timeout_s_ = 0.5;
+  double particlecloud_period_s_ = 0.5;  // [s] of ROS time between particlecloud messages
+  ros::Time next_particlecloud_, last_particlecloud_;
+  nav_msgs::OccupancyGrid grid_;  // the map as published (map, static_map)
 
   bool have_odom_ = false;
   stand_in_line::Pose2 estimate_;  // map frame, at the last odometry
@@ -119,7 +140,9 @@ class NavigationNode {
   tf2_ros::TransformListener tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   std::unique_ptr<RangeInput> ranges_;
-  ros::Publisher map_pub_, pose_pub_, plan_pub_, cmd_pub_, simple_goal_pub_, goal_pub_;
+  ros::Publisher map_pub_, pose_pub_, plan_pub_, cmd_pub_, simple_goal_pub_, goal_pub_,
+      particles_pub_, metadata_pub_;
+  ros::ServiceServer global_srv_, static_map_srv_;
   ros::Subscriber odom_sub_, hold_sub_, initial_sub_, simple_goal_sub_, blocked_sub_;
   std::unique_ptr<actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>> server_;
 };
