@@ -100,8 +100,8 @@ OccupancyMap OccupancyMap::Load(const std::string& yaml_path) {
     m.negate = negate;
   }
   reader.Get("mode", &m.mode);
-  if (m.mode != "trinary" && m.mode != "scale") {
-    Fail(reader, "mode", "must be trinary or scale, got '" + m.mode + "'");
+  if (m.mode != "trinary" && m.mode != "scale" && m.mode != "raw") {
+    Fail(reader, "mode", "must be trinary, scale or raw, got '" + m.mode + "'");
   }
   reader.Finish();
 
@@ -127,13 +127,24 @@ OccupancyMap OccupancyMap::FromImage(const cv::Mat& gray, const MapMetadata& met
   }
   OccupancyMap map(gray.cols, gray.rows, metadata.resolution, metadata.origin, CellState::kUnknown);
   map.metadata_ = metadata;
+  const bool raw = metadata.mode == "raw";
   for (int r = 0; r < gray.rows; ++r) {
     const int j = map.height_ - 1 - r;
     const auto* row = gray.ptr<std::uint8_t>(r);
     for (int i = 0; i < gray.cols; ++i) {
       const double v = row[i];
-      const double p = metadata.negate ? v / 255.0 : (255.0 - v) / 255.0;
+      double p = metadata.negate ? v / 255.0 : (255.0 - v) / 255.0;
       CellState s = CellState::kUnknown;
+      if (raw) {
+        // The (negated) pixel value is the occupancy value: 0..100 [%], anything else unknown.
+        const double value = metadata.negate ? 255.0 - v : v;
+        p = value <= 100.0 ? value / 100.0 : 0.5;
+        if (value > 100.0) {
+          map.states_[map.Index(i, j)] = CellState::kUnknown;
+          map.probabilities_[map.Index(i, j)] = 0.5f;
+          continue;
+        }
+      }
       if (p > metadata.occupied_thresh) {
         s = CellState::kOccupied;
       } else if (p < metadata.free_thresh) {

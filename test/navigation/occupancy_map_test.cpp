@@ -110,6 +110,34 @@ TEST_F(OccupancyMapTest, NegateInvertsValues) {
   EXPECT_EQ(map.Metadata().mode, "scale");
 }
 
+// mode: raw (map_server): pixel values are occupancy values, 0..100 [%], 255 (-1) unknown.
+TEST_F(OccupancyMapTest, RawModeTakesPixelValuesAsOccupancy) {
+  cv::Mat img(1, 6, CV_8UC1);
+  const uint8_t values[] = {0, 19, 50, 66, 100, 255};
+  for (int i = 0; i < 6; ++i) img.at<uint8_t>(0, i) = values[i];
+  WriteImage("raw.png", img);
+  const OccupancyMap map = OccupancyMap::Load(Write("map.yaml", Yaml("raw.png", "mode: raw\n")));
+  EXPECT_EQ(map.Metadata().mode, "raw");
+  EXPECT_EQ(map.State(0, 0), CellState::kFree);      // 0 %
+  EXPECT_EQ(map.State(1, 0), CellState::kFree);      // 19 % < 19.6 %
+  EXPECT_EQ(map.State(2, 0), CellState::kUnknown);   // 50 %, between the thresholds
+  EXPECT_EQ(map.State(3, 0), CellState::kOccupied);  // 66 % > 65 %
+  EXPECT_EQ(map.State(4, 0), CellState::kOccupied);  // 100 %
+  EXPECT_EQ(map.State(5, 0), CellState::kUnknown);   // 255: map_server's -1
+  EXPECT_NEAR(map.Probability(2, 0), 0.5, 1e-6);
+  EXPECT_NEAR(map.Probability(3, 0), 0.66, 1e-6);
+  // The same image read as trinary: 0 is black, occupied; 255 is white, free.
+  const OccupancyMap trinary = OccupancyMap::Load(Write("t.yaml", Yaml("raw.png")));
+  EXPECT_EQ(trinary.State(0, 0), CellState::kOccupied);
+  EXPECT_EQ(trinary.State(5, 0), CellState::kFree);
+  // negate first, as map_server does: 255 - v; 255 becomes 0 (free), 0 becomes 255 (unknown).
+  const OccupancyMap negated =
+      OccupancyMap::Load(Write("n.yaml", Yaml("raw.png", "mode: raw\nnegate: 1\n")));
+  EXPECT_EQ(negated.State(5, 0), CellState::kFree);
+  EXPECT_EQ(negated.State(0, 0), CellState::kUnknown);
+  EXPECT_EQ(negated.State(4, 0), CellState::kUnknown);  // 155: beyond 100
+}
+
 TEST_F(OccupancyMapTest, ImageIsRelativeToTheYamlFolder) {
   fs::create_directories(dir_ / "maps");
   WriteImage("maps/small.png", SmallImage());
@@ -200,7 +228,7 @@ TEST_F(OccupancyMapTest, BadFilesNameTheFileAndTheKey) {
   expect("image: small.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nfree_thresh: 0.2\n",
          "occupied_thresh", "required");
   expect(Yaml("small.pgm", "negate: 2\n"), "negate", "must be 0, 1");
-  expect(Yaml("small.pgm", "mode: raw\n"), "mode", "trinary or scale");
+  expect(Yaml("small.pgm", "mode: binary\n"), "mode", "trinary, scale or raw");
   expect(Yaml("small.pgm", "resolutoin: 0.1\n"), "resolutoin", "unknown option key");
   expect(Yaml("small.pgm", "origin_yaw: 1\n"), "origin_yaw", "unknown option key");
   // A missing YAML names the YAML.

@@ -11,12 +11,14 @@
 //   occupied_thresh: 0.65     # required; in [0, 1]
 //   free_thresh: 0.196        # required; in [0, 1], < occupied_thresh
 //   negate: 0                 # optional (0/1 or false/true); default 0
-//   mode: trinary             # optional: trinary (default) or scale
+//   mode: trinary             # optional: trinary (default), scale or raw
 //
 // Cell semantics are map_server's: a pixel value v in [0, 255] has occupancy probability
 // p = (255 - v) / 255 (p = v / 255 with negate); the cell is occupied if p > occupied_thresh,
-// free if p < free_thresh, unknown otherwise. Both modes classify cells the same way; Probability()
-// keeps p for every cell.
+// free if p < free_thresh, unknown otherwise. trinary and scale classify cells the same way;
+// Probability() keeps p for every cell. In raw mode (map_server's: the pixel value is the
+// occupancy value, after negate's v -> 255 - v), a value in [0, 100] is p = value / 100 [%],
+// classified by the same thresholds, and any other value (map_server's 255 = -1) is unknown.
 //
 // Cells are indexed (i, j) with i along the map's x axis and j along its y axis: cell (0, 0) is
 // the image's bottom-left pixel (row 0 of the image is the top of the map = the largest y), as in
