@@ -10,7 +10,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 # A message package's key maps to its C++ headers and to its Python module: the nodes build
 # against the one, and rostopic echo / hz, rosbag and rospy load the other (without it:
 # "Cannot load message class"). ros_base's Recommends (rosbash, the Python messages) are not
-# installed (--no-install-recommends): what users type is named here.
+# installed (--no-install-recommends): what users type is named here. tf2_tools' echo.py imports
+# numpy, which Debian's tf2-tools does not depend on.
 declare -A APT=(
   [catkin]="catkin python3-catkin-pkg"
   [eigen]="libeigen3-dev"

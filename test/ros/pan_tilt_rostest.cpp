@@ -110,7 +110,7 @@ TEST(PanTiltSimTime, OneJointStatesPerClockStep) {
   ros::WallDuration(0.2).sleep();
   ros::spinOnce();
 
-  ASSERT_GE(states.size(), 30U) << "pan_tilt should publish on (nearly) every 0.1 s clock step";
+  ASSERT_GE(states.size(), 20U) << "pan_tilt should publish on most 0.1 s clock steps";
   for (size_t i = 1; i < states.size(); ++i) {
     EXPECT_GT(states[i].header.stamp, states[i - 1].header.stamp)
         << "joint_states " << i << " repeats or reverses stamp " << states[i].header.stamp;

@@ -170,9 +170,12 @@ class RosTools(unittest.TestCase):
         rates = [float(line.split(":")[1]) for line in out.splitlines()
                  if line.strip().startswith("average rate:")]
         self.assertTrue(rates, "rostopic hz printed no rate (rc %d):\n%s" % (rc, out))
-        # sim.launch: camera_rate_hz 1.25 of sim time; within a factor 2 for the window's jitter.
-        self.assertGreater(rates[-1], 1.25 / 2, out)
-        self.assertLess(rates[-1], 1.25 * 2, out)
+        # sim.launch: camera_rate_hz 1.25 of sim time. The median of the windows' rates, within a
+        # factor 3: arrival times jitter by the wall-time delays times the real-time factor.
+        rates.sort()
+        median = rates[len(rates) // 2]
+        self.assertGreater(median, 1.25 / 3, out)
+        self.assertLess(median, 1.25 * 3, out)
 
     def test_6_every_topic_type_loads(self):
         topics = rospy.get_published_topics()
