@@ -441,6 +441,20 @@ void StandInLine::InLine(const StandInLineInput& in, StandInLineOutput* out) {
     AtHead(in.time, "at the head: nobody in front at the point of service");
     return;
   }
+  // At a post that feeds servers nobody beyond the post is in line: the one ahead who walks on
+  // is going to a server, and following them would take the robot to the tills, where it is no
+  // longer at the head. Within head_reached_m of the post, or past it along the line, it is the
+  // head.
+  if (!counter_at_head && route_.size() == 1) {
+    const Eigen::Vector2d from_post = Xy(in.robot) - service().point;
+    const Eigen::Vector2d along(std::cos(service().direction), std::sin(service().direction));
+    if (from_post.norm() <= options_.head_reached_m || from_post.dot(along) <= 0) {
+      Stop(out);
+      AtHead(in.time, "at the head: at the post (" + Fmt(from_post.norm()) +
+                          " m from the point of service)");
+      return;
+    }
+  }
   if (MaybeAsk(in, out)) return;
   double v = FollowSpeed(front, in.robot);
   // Turn towards the route before moving up along it (a sharp bend, or after a pass).

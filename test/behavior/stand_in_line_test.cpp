@@ -425,6 +425,40 @@ TEST(StandInLine, OneLineToSeveralServersGoesToTheServerThatFrees) {
   EXPECT_GE(left_head_t, head_t + free_after);
 }
 
+// A line feeding several servers has its head at the point of service (a "wait here" post):
+// whoever walks on from there is going to a server, not ahead in line. The robot moving up
+// behind them stops at the post and waits there for a free server, however long both are busy,
+// instead of following them to a till.
+TEST(StandInLine, MovingUpToAPostDoesNotFollowThePersonAheadToATill) {
+  Fixture f;
+  f.world.counter.reset();  // a queue post, no counter
+  f.Line(2);
+  auto task = OneLine();
+  const Pose2 till_a{-1.6, -0.3, M_PI}, till_b{-1.6, 0.3, M_PI};
+  task.services[0].servers = {till_a, till_b};
+  auto sil = f.Make(task);
+  bool scripted = false;
+  double closest_till = 1e9;
+  const Trace t = Simulate(
+      &f.world, &sil, 400, [&](World* w, const StandInLineOutput* last, StandInLineInput* in) {
+        if (!scripted && last && last->state == LineState::kInLine) {
+          scripted = true;
+          // The head walks to till A and is served there for good; the
+          // second moves up to the post, waits, then walks to till B.
+          w->people[f.ids[0]].WalkTo(w->t + 5, till_a, 0.3);
+          w->people[f.ids[1]].WalkTo(w->t + 8, f.slots[0], 0.5);
+          w->people[f.ids[1]].WalkTo(w->t + 25, till_b, 0.3);
+        }
+        closest_till = std::min(closest_till,
+                                std::min(Distance(w->robot, till_a), Distance(w->robot, till_b)));
+        in->servers_free = {false, false};
+      });
+  ASSERT_TRUE(scripted) << t.States();
+  EXPECT_EQ(t.last().state, LineState::kWaitForServer) << t.States();
+  EXPECT_LT(std::hypot(f.world.robot.x, f.world.robot.y), 0.35) << t.States();
+  EXPECT_GT(closest_till, 1.0) << t.States();
+}
+
 // Something at the till (the counter's edge, a customer stepping away) keeps the robot `short`
 // metres from the server's place: within server_reach_m it is served there once it has come no
 // closer for server_settle_s; further off it keeps trying until go_to_server times out.
