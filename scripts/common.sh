@@ -26,4 +26,12 @@ sil_configure_and_build() {
     >"${logs}/configure.log" 2>&1 || { tail -40 "${logs}/configure.log"; echo "configure failed" >&2; return 1; }
   make -C "${SIL_BUILD}" -j"$(nproc)" "$@" >"${logs}/build.log" 2>&1 ||
     { tail -60 "${logs}/build.log"; echo "build failed (${logs}/build.log)" >&2; return 1; }
+  # catkin caches the devel space's environment (catkin_generated/setup_cached.sh, which ctest's
+  # tests run under) at configure time, listing only the folders that exist then: on a first
+  # build devel/lib/python3 did not, so the rostests could not import the package's messages
+  # (rostopic echo /people). Configuring again once they exist fixes the cache.
+  if ! grep -q "dist-packages" "${SIL_BUILD}/catkin_generated/setup_cached.sh" 2>/dev/null; then
+    cmake "${SIL_BUILD}" >>"${logs}/configure.log" 2>&1 ||
+      { tail -40 "${logs}/configure.log"; echo "configure failed" >&2; return 1; }
+  fi
 }
