@@ -433,24 +433,22 @@ void StandInLine::InLine(const StandInLineInput& in, StandInLineOutput* out) {
                         " m ahead, residual " + Fmt(front.residual, 4) + " m");
     return;
   }
-  const bool nobody_in_front =
-      front.kind == FrontKind::kNothing || (!counter_at_head && front.kind == FrontKind::kCounter);
-  if (nobody_in_front && route_.size() == 1 &&
-      (service().point - Xy(in.robot)).norm() <= options_.head_reached_m) {
-    Stop(out);
-    AtHead(in.time, "at the head: nobody in front at the point of service");
-    return;
-  }
-  // At a post that feeds servers nobody beyond the post is in line: the one ahead who walks on
-  // is going to a server, and following them would take the robot to the tills, where it is no
-  // longer at the head. Within head_reached_m of the post, or past it along the line, it is the
-  // head.
-  if (!counter_at_head && route_.size() == 1) {
-    const Eigen::Vector2d from_post = Xy(in.robot) - service().point;
-    const Eigen::Vector2d along(std::cos(service().direction), std::sin(service().direction));
-    if (from_post.norm() <= options_.head_reached_m || from_post.dot(along) <= 0) {
+  if (route_.size() == 1) {  // only the point of service is left ahead
+    const Eigen::Vector2d from_point = Xy(in.robot) - service().point;
+    const bool at_point = from_point.norm() <= options_.head_reached_m;
+    if (at_point && front.kind == FrontKind::kNothing) {
       Stop(out);
-      AtHead(in.time, "at the head: at the post (" + Fmt(from_post.norm()) +
+      AtHead(in.time, "at the head: nobody in front at the point of service");
+      return;
+    }
+    // At a post that feeds servers nobody beyond the post is in line: the one ahead who walks
+    // on is going to a server, and following them would take the robot to the tills, where it
+    // is no longer at the head. Within head_reached_m of the post, or past it along the line,
+    // it is the head.
+    const Eigen::Vector2d along(std::cos(service().direction), std::sin(service().direction));
+    if (!counter_at_head && (at_point || from_point.dot(along) <= 0)) {
+      Stop(out);
+      AtHead(in.time, "at the head: at the post (" + Fmt(from_point.norm()) +
                           " m from the point of service)");
       return;
     }
