@@ -31,6 +31,7 @@
 namespace stand_in_line_ros {
 namespace {
 
+using testing::KeepLatest;
 using testing::SpinUntil;
 
 TEST(Navigation, MapTfAndAMoveBaseGoal) {
@@ -39,15 +40,10 @@ TEST(Navigation, MapTfAndAMoveBaseGoal) {
   std::optional<nav_msgs::Odometry> odom;
   std::optional<geometry_msgs::PoseWithCovarianceStamped> pose;
   std::optional<nav_msgs::Path> plan;
-  auto map_sub = nh.subscribe<nav_msgs::OccupancyGrid>(
-      "map", 1, [&](const nav_msgs::OccupancyGridConstPtr& m) { map = *m; });
-  auto odom_sub = nh.subscribe<nav_msgs::Odometry>(
-      "odom", 1, [&](const nav_msgs::OdometryConstPtr& m) { odom = *m; });
-  auto pose_sub = nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
-      "amcl_pose", 1,
-      [&](const geometry_msgs::PoseWithCovarianceStampedConstPtr& m) { pose = *m; });
-  auto plan_sub =
-      nh.subscribe<nav_msgs::Path>("plan", 1, [&](const nav_msgs::PathConstPtr& m) { plan = *m; });
+  auto map_sub = KeepLatest(nh, "map", &map);
+  auto odom_sub = KeepLatest(nh, "odom", &odom);
+  auto pose_sub = KeepLatest(nh, "amcl_pose", &pose);
+  auto plan_sub = KeepLatest(nh, "plan", &plan);
   std::optional<geometry_msgs::PoseStamped> current_goal;  // rviz's Goal display
   auto goal_sub = nh.subscribe<geometry_msgs::PoseStamped>(
       "move_base/current_goal", 1,
@@ -147,12 +143,9 @@ TEST(Navigation, AmclAndMapServerInterfaces) {
   std::optional<nav_msgs::OccupancyGrid> map;
   std::optional<nav_msgs::MapMetaData> metadata;
   std::optional<geometry_msgs::PoseArray> cloud;
-  auto map_sub = nh.subscribe<nav_msgs::OccupancyGrid>(
-      "map", 1, [&](const nav_msgs::OccupancyGridConstPtr& m) { map = *m; });
-  auto metadata_sub = nh.subscribe<nav_msgs::MapMetaData>(
-      "map_metadata", 1, [&](const nav_msgs::MapMetaDataConstPtr& m) { metadata = *m; });
-  auto cloud_sub = nh.subscribe<geometry_msgs::PoseArray>(
-      "particlecloud", 1, [&](const geometry_msgs::PoseArrayConstPtr& m) { cloud = *m; });
+  auto map_sub = KeepLatest(nh, "map", &map);
+  auto metadata_sub = KeepLatest(nh, "map_metadata", &metadata);
+  auto cloud_sub = KeepLatest(nh, "particlecloud", &cloud);
   ASSERT_TRUE(SpinUntil([&] { return map && metadata && cloud; }, 30.0))
       << "map " << map.has_value() << " map_metadata " << metadata.has_value() << " particlecloud "
       << cloud.has_value();

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,14 @@ bool WaitUntilDone(Client& client, double timeout) {
     ros::WallDuration(0.2).sleep();
   }
   return client.getState().isDone();
+}
+
+// Subscribes to `topic` and keeps its latest message in `*latest` (spin to receive).
+template <typename Message>
+ros::Subscriber KeepLatest(ros::NodeHandle& nh, const std::string& topic,
+                           std::optional<Message>* latest) {
+  return nh.subscribe<Message>(topic, 1,
+                               [latest](const typename Message::ConstPtr& m) { *latest = *m; });
 }
 
 // True when `node` (e.g. "/stereo_vision") is registered with the master.
