@@ -15,7 +15,7 @@ endif()
 set(SIL_ROS_COMPONENTS
   roscpp std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs diagnostic_msgs
   actionlib actionlib_msgs move_base_msgs message_filters tf2_ros tf2_geometry_msgs rosbag cv_bridge
-  dynamic_reconfigure std_srvs)
+  dynamic_reconfigure std_srvs stereo_msgs image_transport diagnostic_updater)
 find_package(catkin REQUIRED COMPONENTS message_generation ${SIL_ROS_COMPONENTS})
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)

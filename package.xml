@@ -42,6 +42,9 @@
   <depend>dynamic_reconfigure</depend>
   <depend>libespeak-ng-dev</depend>
   <depend>std_srvs</depend>
+  <depend>stereo_msgs</depend>
+  <depend>image_transport</depend>
+  <depend>diagnostic_updater</depend>
   <exec_depend>ros_base</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>

@@ -57,12 +57,12 @@
   <node pkg="stand_in_line" type="stereo_vision" name="stereo_vision" output="screen"
         if="$(arg stereo_vision)" respawn="true" respawn_delay="2">
     <param name="config" value="$(find stand_in_line)/config/perception.yaml"/>
-    <!-- The left camera's optical centre at tilt 0: pan joint 1.25 + tilt 0.05 + 0.05 (URDF). -->
-    <param name="camera_height" value="1.35"/>
-    <!-- The detector's frame is the floor under the left camera: stereo_vision moves its people
-         into base_link by the camera's tf (include/stand_in_line/ros/stereo_vision_node.h), so
-         that the behaviour nodes can bring them to map with tf2. -->
-    <param name="camera_frame" value="camera_left"/>
+    <!-- The camera's whole pose from tf, as on a real robot (stereo_vision.launch): the left
+         image's frame, camera_left_optical, in base_link through the head's joints
+         (robot_state_publisher on pan_tilt's joint_states). The people come out in base_link,
+         so that the behaviour nodes can bring them to map with tf2
+         (include/stand_in_line/ros/stereo_vision_node.h). -->
+    <param name="pose_from_tf" value="true"/>
     <remap from="left/image_rect" to="stereo/left/image_rect"/>
     <remap from="right/image_rect" to="stereo/right/image_rect"/>
     <remap from="left/camera_info" to="stereo/left/camera_info"/>

@@ -229,4 +229,30 @@ void CheckMount(const CameraMount& mount) {
   }
 }
 
+CameraMount MountFromOpticalPose(const Eigen::Isometry3d& optical_in_base) {
+  const Eigen::Matrix3d r = optical_in_base.linear();
+  if (!r.allFinite() || !optical_in_base.translation().allFinite()) {
+    throw std::invalid_argument("camera pose: not finite");
+  }
+  if (!(r.transpose() * r).isIdentity(1e-3) || r.determinant() < 0.0) {
+    throw std::invalid_argument(
+        "camera pose: the rotation is not orthonormal (or is a reflection)");
+  }
+  // The world's down seen in the optical frame is (sin roll cos tilt, cos roll cos tilt,
+  // sin tilt) (camera.h); the optical axis lies in the vertical plane of the view's forward
+  // direction, so its heading is the pan.
+  const Eigen::Vector3d down = r.transpose() * Eigen::Vector3d(0.0, 0.0, -1.0);
+  const Eigen::Vector3d axis = r.col(2);
+  CameraMount mount;
+  mount.height_m = optical_in_base.translation().z();
+  mount.tilt_rad = std::asin(std::clamp(down.z(), -1.0, 1.0));
+  mount.roll_rad = std::atan2(down.x(), down.y());
+  mount.pan_rad = std::atan2(axis.y(), axis.x());
+  if (std::hypot(axis.x(), axis.y()) < 1e-6) {
+    throw std::invalid_argument("camera pose: the optical axis is vertical (no forward direction)");
+  }
+  CheckMount(mount);
+  return mount;
+}
+
 }  // namespace stand_in_line::perception

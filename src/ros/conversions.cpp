@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -44,6 +45,21 @@ stand_in_line::PersonArray ToRos(const std::vector<DetectedPerson>& people,
   msg.people.reserve(people.size());
   for (const auto& p : people) msg.people.push_back(ToRos(p, model));
   return msg;
+}
+
+geometry_msgs::PoseArray PosesToRos(const stand_in_line::PersonArray& people) {
+  geometry_msgs::PoseArray poses;
+  poses.header = people.header;
+  poses.poses.reserve(people.people.size());
+  for (const stand_in_line::Person& p : people.people) {
+    geometry_msgs::Pose pose;
+    pose.position.x = p.position.x;
+    pose.position.y = p.position.y;
+    pose.position.z = 0.0;
+    pose.orientation = YawToRos(p.facing);
+    poses.poses.push_back(pose);
+  }
+  return poses;
 }
 
 DetectedPerson FromRos(const stand_in_line::Person& person) {
@@ -224,6 +240,69 @@ stand_in_line::perception::StereoCalibration CalibrationFromRos(
                                                                       FromRos(right));
 }
 
+DisparityInput DisparityFromRos(const stereo_msgs::DisparityImage& disparity,
+                                const sensor_msgs::CameraInfo& left) {
+  namespace enc = sensor_msgs::image_encodings;
+  const sensor_msgs::Image& image = disparity.image;
+  if (image.encoding != enc::TYPE_32FC1) {
+    throw std::invalid_argument("disparity encoding '" + image.encoding +
+                                "' is not 32FC1 (stereo_msgs/DisparityImage)");
+  }
+  if (image.width == 0 || image.height == 0 || image.step < image.width * 4 ||
+      image.data.size() < static_cast<size_t>(image.step) * image.height) {
+    throw std::invalid_argument("disparity image of " + std::to_string(image.width) + "x" +
+                                std::to_string(image.height) + " has too little data");
+  }
+  if (!(std::isfinite(disparity.f) && disparity.f > 0.0F)) {
+    throw std::invalid_argument("disparity f = " + std::to_string(disparity.f) +
+                                " is not a focal length > 0");
+  }
+  if (!(std::isfinite(disparity.T) && disparity.T > 0.0F)) {
+    throw std::invalid_argument("disparity T = " + std::to_string(disparity.T) +
+                                " is not a baseline > 0");
+  }
+  const auto camera = stand_in_line::perception::PinholeCamera::FromCameraInfo(FromRos(left));
+  if (camera.width != static_cast<int>(image.width) ||
+      camera.height != static_cast<int>(image.height)) {
+    throw std::invalid_argument("disparity size " + std::to_string(image.width) + "x" +
+                                std::to_string(image.height) + " differs from camera_info's " +
+                                std::to_string(camera.width) + "x" + std::to_string(camera.height));
+  }
+  if (std::abs(disparity.f - camera.fx) > 0.01 * camera.fx) {
+    throw std::invalid_argument("disparity f = " + std::to_string(disparity.f) +
+                                " differs from camera_info's fx = " + std::to_string(camera.fx));
+  }
+  DisparityInput out;
+  out.disparity.create(static_cast<int>(image.height), static_cast<int>(image.width), CV_32FC1);
+  const float lowest = std::isfinite(disparity.min_disparity) ? disparity.min_disparity : 0.0F;
+  for (int v = 0; v < out.disparity.rows; ++v) {
+    const auto* row =
+        reinterpret_cast<const uint8_t*>(image.data.data()) + static_cast<size_t>(v) * image.step;
+    auto* dst = out.disparity.ptr<float>(v);
+    for (int u = 0; u < out.disparity.cols; ++u) {
+      float d = 0.0F;
+      std::memcpy(&d, row + static_cast<size_t>(u) * 4, 4);  // step need not align floats
+      if (image.is_bigendian) {
+        uint32_t bits = 0;
+        std::memcpy(&bits, &d, 4);
+        bits = __builtin_bswap32(bits);
+        std::memcpy(&d, &bits, 4);
+      }
+      dst[u] = std::isfinite(d) && d >= lowest && d > 0.0F ? d : 0.0F;
+    }
+  }
+  auto& c = out.calibration;
+  c.width = camera.width;
+  c.height = camera.height;
+  c.fx = camera.fx;
+  c.fy = camera.fy;
+  c.cx = camera.cx;
+  c.cy = camera.cy;
+  c.cx_offset = 0.0;
+  c.baseline = disparity.T;
+  return out;
+}
+
 nav_msgs::OccupancyGrid ToRos(const stand_in_line::navigation::OccupancyMap& map,
                               const std_msgs::Header& header) {
   using stand_in_line::navigation::CellState;
@@ -273,6 +352,21 @@ geometry_msgs::Quaternion YawToRos(double yaw) {
   out.y = q.y();
   out.z = q.z();
   out.w = q.w();
+  return out;
+}
+
+Eigen::Isometry3d IsometryFromRos(const geometry_msgs::Transform& transform) {
+  const auto& t = transform.translation;
+  const auto& r = transform.rotation;
+  Eigen::Quaterniond q(r.w, r.x, r.y, r.z);
+  if (!(std::isfinite(t.x) && std::isfinite(t.y) && std::isfinite(t.z)) ||
+      !q.coeffs().allFinite() || !(std::abs(q.norm() - 1.0) <= 0.1)) {
+    throw std::invalid_argument("transform is not a finite translation and unit quaternion");
+  }
+  q.normalize();
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = q.toRotationMatrix();
+  out.translation() = Eigen::Vector3d(t.x, t.y, t.z);
   return out;
 }
 

@@ -29,7 +29,9 @@ void NodeParams::Finish(const std::vector<std::string>& also_known) {
     // The top-level key below ~: "~a/b" counts as "a".
     const std::string rest = name.substr(prefix.size());
     const std::string key = rest.substr(0, rest.find('/'));
-    const bool known = std::find(used_.begin(), used_.end(), key) != used_.end() ||
+    // diagnostic_updater's own (ros/diagnostics.h: every node has an updater).
+    const bool known = key == "diagnostic_period" ||
+                       std::find(used_.begin(), used_.end(), key) != used_.end() ||
                        std::find(also_known.begin(), also_known.end(), key) != also_known.end();
     if (!known) unknown.insert(prefix + key);
   }

@@ -8,6 +8,7 @@
 #include <cv_bridge/cv_bridge.h>
 #include <geometry_msgs/Point.h>
 #include <sensor_msgs/image_encodings.h>
+#include <std_msgs/Bool.h>
 
 #include "stand_in_line/ros/input_checks.h"
 #include "stand_in_line/ros/node.h"
@@ -120,7 +121,13 @@ StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_n
   options_ = LoadOptions<PerceptionOptions>(params.ConfigPath());
   frame_id_ = params.Get<std::string>("frame_id", "base_link");
   camera_frame_ = params.Get<std::string>("camera_frame", "");
-  if (!camera_frame_.empty()) {
+  pose_from_tf_ = params.Get<bool>("pose_from_tf", false);
+  if (pose_from_tf_ && (!camera_frame_.empty() || private_nh_.hasParam("camera_height"))) {
+    throw stand_in_line::OptionError(
+        private_nh_.resolveName("pose_from_tf") +
+        ": the pose comes from the images' frames in tf; unset ~camera_frame and ~camera_height");
+  }
+  if (!camera_frame_.empty() || pose_from_tf_) {
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_);
   }
@@ -135,19 +142,36 @@ StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_n
   error_model_.facing_sigma_rad =
       params.GetInRange("facing_sigma_rad", error_model_.facing_sigma_rad, 0.0, M_PI);
   const auto input = params.Get<std::string>("input", "stereo");
-  if (input != "stereo" && input != "depth") {
+  if (input != "stereo" && input != "depth" && input != "disparity") {
     throw stand_in_line::OptionError(private_nh_.resolveName("input") +
-                                     ": must be 'stereo' or 'depth', got '" + input + "'");
+                                     ": must be 'stereo', 'depth' or 'disparity', got '" + input +
+                                     "'");
   }
   depth_baseline_ = params.GetInRange("depth_baseline", depth_baseline_, 0.001, 2.0);
+  const auto transport = params.Get<std::string>("image_transport", "raw");
+  min_rate_hz_ = params.GetInRange("min_rate_hz", min_rate_hz_, 0.01, 1000.0);
   params.Finish(kReconfigureParams);
   HeadLimitsFromUrdf();
   detector_ = std::make_unique<PeopleDetector>(options_, MonotonicSeconds);
 
   people_pub_ = nh_.advertise<stand_in_line::PersonArray>("people", 5);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("people_markers", 5);
+  poses_pub_ = nh_.advertise<geometry_msgs::PoseArray>("people_poses", 5);
   diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
-  joints_sub_ = nh_.subscribe("joint_states", 10, &StereoVisionNode::OnJoints, this);
+  if (!pose_from_tf_) {
+    joints_sub_ = nh_.subscribe("joint_states", 10, &StereoVisionNode::OnJoints, this);
+  }
+  enable_sub_ = nh_.subscribe<std_msgs::Bool>(
+      "stereo/enable", 1,
+      [this](const std_msgs::Bool::ConstPtr& on) { camera_enabled_ = on->data; });
+  // The camera's rate over the last 5 updates (diagnostic_updater's FrequencyStatus: ERROR with no
+  // frame, WARN below ~min_rate_hz less 10 %).
+  frames_rate_ = std::make_unique<diagnostic_updater::FrequencyStatus>(
+      diagnostic_updater::FrequencyStatusParam(&min_rate_hz_, &max_rate_hz_, 0.1, 5), "camera");
+  health_ = std::make_unique<NodeDiagnostics>(nh_, private_nh_, "stereo camera");
+  health_->Add("camera", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    CameraStatus(status);
+  });
 
   // The server starts from the YAML's values, so that what it shows is what is in use.
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<stand_in_line::StereoVisionConfig>>(
@@ -170,8 +194,21 @@ StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_n
   reconfigure_->setCallback(
       [this](const stand_in_line::StereoVisionConfig& c, uint32_t /*level*/) { OnReconfigure(c); });
 
+  image_transport_ = std::make_unique<image_transport::ImageTransport>(nh_);
+  const image_transport::TransportHints hints(transport);
+  // image_transport loads the transport's plugin when subscribing: one that is not installed
+  // is a bad parameter, said once at start-up.
+  const auto subscribe = [&](image_transport::SubscriberFilter* sub, const std::string& topic) {
+    try {
+      sub->subscribe(*image_transport_, topic, 2, hints);
+    } catch (const std::exception& e) {
+      throw stand_in_line::OptionError(private_nh_.resolveName("image_transport") + ": '" +
+                                       transport + "' cannot be used (" + e.what() +
+                                       "); list_transports names the installed ones");
+    }
+  };
   if (input == "depth") {
-    depth_sub_.subscribe(nh_, "depth/image_rect", 2);
+    subscribe(&depth_sub_, "depth/image_rect");
     depth_info_sub_.subscribe(nh_, "depth/camera_info", 2);
     depth_sync_ = std::make_unique<message_filters::Synchronizer<DepthPolicy>>(
         DepthPolicy(static_cast<uint32_t>(queue)), depth_sub_, depth_info_sub_);
@@ -180,8 +217,19 @@ StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_n
              depth_sub_.getTopic().c_str(), people_pub_.getTopic().c_str());
     return;
   }
-  left_sub_.subscribe(nh_, "left/image_rect", 2);
-  right_sub_.subscribe(nh_, "right/image_rect", 2);
+  if (input == "disparity") {
+    disparity_sub_.subscribe(nh_, "disparity", 2);
+    left_info_sub_.subscribe(nh_, "left/camera_info", 2);
+    disparity_sync_ = std::make_unique<message_filters::Synchronizer<DisparityPolicy>>(
+        DisparityPolicy(static_cast<uint32_t>(queue)), disparity_sub_, left_info_sub_);
+    disparity_sync_->registerCallback(&StereoVisionNode::OnDisparity, this);
+    ROS_INFO("stereo_vision: waiting for %s (+ %s), people on %s",
+             disparity_sub_.getTopic().c_str(), left_info_sub_.getTopic().c_str(),
+             people_pub_.getTopic().c_str());
+    return;
+  }
+  subscribe(&left_sub_, "left/image_rect");
+  subscribe(&right_sub_, "right/image_rect");
   left_info_sub_.subscribe(nh_, "left/camera_info", 2);
   right_info_sub_.subscribe(nh_, "right/camera_info", 2);
   sync_ = std::make_unique<message_filters::Synchronizer<Policy>>(
@@ -257,6 +305,7 @@ void StereoVisionNode::OnPair(const sensor_msgs::ImageConstPtr& left,
                               const sensor_msgs::ImageConstPtr& right,
                               const sensor_msgs::CameraInfoConstPtr& left_info,
                               const sensor_msgs::CameraInfoConstPtr& right_info) {
+  Arrived();
   const double start = MonotonicSeconds();
   stand_in_line::perception::DetectionResult result;
   stand_in_line::perception::PersonErrorModel model = error_model_;
@@ -275,7 +324,7 @@ void StereoVisionNode::OnPair(const sensor_msgs::ImageConstPtr& left,
     model.fx = calibration.fx;
     model.baseline = calibration.baseline;
     const stand_in_line::perception::CameraMount mount =
-        MountAt(left->header.stamp, &camera_x, &camera_y);
+        MountAt(left->header, &camera_x, &camera_y);
     const std::lock_guard<std::mutex> lock(mutex_);
     model.ellipse_a_m = options_.hough.ellipse_a_m;
     model.ellipse_b_m = options_.hough.ellipse_b_m;
@@ -284,20 +333,34 @@ void StereoVisionNode::OnPair(const sensor_msgs::ImageConstPtr& left,
   } catch (const std::exception& e) {
     ROS_ERROR("stereo_vision: dropped the stereo pair of %.3f: %s", left->header.stamp.toSec(),
               e.what());
+    Dropped(e.what());
     return;
   }
   Publish(&result, left->header, model, camera_x, camera_y, start);
 }
 
-stand_in_line::perception::CameraMount StereoVisionNode::MountAt(const ros::Time& stamp,
+stand_in_line::perception::CameraMount StereoVisionNode::MountAt(const std_msgs::Header& header,
                                                                  double* camera_x,
                                                                  double* camera_y) {
   stand_in_line::perception::CameraMount mount = mount_;
   *camera_x = 0.0;
   *camera_y = 0.0;
-  if (tf_buffer_) {
+  if (pose_from_tf_) {
+    if (header.frame_id.empty()) {
+      throw std::invalid_argument("the image has no header.frame_id to look its pose up in tf");
+    }
     const geometry_msgs::TransformStamped t =
-        tf_buffer_->lookupTransform(frame_id_, camera_frame_, stamp, ros::Duration(0.2));
+        tf_buffer_->lookupTransform(frame_id_, header.frame_id, header.stamp, ros::Duration(0.2));
+    try {
+      mount = stand_in_line::perception::MountFromOpticalPose(IsometryFromRos(t.transform));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("tf " + frame_id_ + " -> " + header.frame_id + ": " + e.what());
+    }
+    *camera_x = t.transform.translation.x;
+    *camera_y = t.transform.translation.y;
+  } else if (tf_buffer_) {
+    const geometry_msgs::TransformStamped t =
+        tf_buffer_->lookupTransform(frame_id_, camera_frame_, header.stamp, ros::Duration(0.2));
     *camera_x = t.transform.translation.x;
     *camera_y = t.transform.translation.y;
     mount.height_m = t.transform.translation.z;
@@ -305,8 +368,36 @@ stand_in_line::perception::CameraMount StereoVisionNode::MountAt(const ros::Time
   return mount;
 }
 
+void StereoVisionNode::OnDisparity(const stereo_msgs::DisparityImageConstPtr& disparity,
+                                   const sensor_msgs::CameraInfoConstPtr& left_info) {
+  Arrived();
+  const double start = MonotonicSeconds();
+  stand_in_line::perception::DetectionResult result;
+  stand_in_line::perception::PersonErrorModel model = error_model_;
+  double camera_x = 0.0, camera_y = 0.0;  // [m] the floor under the camera, in frame_id_
+  try {
+    const DisparityInput input = DisparityFromRos(*disparity, *left_info);
+    model.fx = input.calibration.fx;
+    model.baseline = input.calibration.baseline;
+    const stand_in_line::perception::CameraMount mount =
+        MountAt(disparity->header, &camera_x, &camera_y);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    model.ellipse_a_m = options_.hough.ellipse_a_m;
+    model.ellipse_b_m = options_.hough.ellipse_b_m;
+    model.slice_column_m = options_.landmarks.slice_column_m;
+    result = detector_->DetectFromDisparity(input.disparity, input.calibration, mount);
+  } catch (const std::exception& e) {
+    ROS_ERROR("stereo_vision: dropped the disparity image of %.3f: %s",
+              disparity->header.stamp.toSec(), e.what());
+    Dropped(e.what());
+    return;
+  }
+  Publish(&result, disparity->header, model, camera_x, camera_y, start);
+}
+
 void StereoVisionNode::OnDepth(const sensor_msgs::ImageConstPtr& depth,
                                const sensor_msgs::CameraInfoConstPtr& info) {
+  Arrived();
   const double start = MonotonicSeconds();
   stand_in_line::perception::DetectionResult result;
   stand_in_line::perception::PersonErrorModel model = error_model_;
@@ -323,7 +414,7 @@ void StereoVisionNode::OnDepth(const sensor_msgs::ImageConstPtr& depth,
     model.fx = camera.fx;
     model.baseline = depth_baseline_;
     const stand_in_line::perception::CameraMount mount =
-        MountAt(depth->header.stamp, &camera_x, &camera_y);
+        MountAt(depth->header, &camera_x, &camera_y);
     const std::lock_guard<std::mutex> lock(mutex_);
     model.ellipse_a_m = options_.hough.ellipse_a_m;
     model.ellipse_b_m = options_.hough.ellipse_b_m;
@@ -332,6 +423,7 @@ void StereoVisionNode::OnDepth(const sensor_msgs::ImageConstPtr& depth,
   } catch (const std::exception& e) {
     ROS_ERROR("stereo_vision: dropped the depth image of %.3f: %s", depth->header.stamp.toSec(),
               e.what());
+    Dropped(e.what());
     return;
   }
   Publish(&result, depth->header, model, camera_x, camera_y, start);
@@ -352,6 +444,7 @@ void StereoVisionNode::Publish(stand_in_line::perception::DetectionResult* resul
     p.head.y += camera_y;
   }
   people_pub_.publish(people);
+  poses_pub_.publish(PosesToRos(people));
   for (DetectedPerson& p : result->people) {
     p = stand_in_line::perception::Transformed(p, camera_x, camera_y, 0.0);
   }
@@ -360,6 +453,35 @@ void StereoVisionNode::Publish(stand_in_line::perception::DetectionResult* resul
     markers_pub_.publish(PeopleMarkers(result->people, options_.hough, header));
   }
   PublishDiagnostics(*result, header.stamp, 1000.0 * (MonotonicSeconds() - start));
+}
+
+void StereoVisionNode::Dropped(const std::string& why) {
+  const std::lock_guard<std::mutex> lock(drops_mutex_);
+  ++drops_;
+  last_drop_ = why;
+}
+
+void StereoVisionNode::CameraStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  frames_rate_->run(status);  // advances its window on every update, on or off
+  if (!camera_enabled_) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK,
+                   "off: stereo/enable is false (the behaviour does not look)");
+  } else if (status.level == diagnostic_msgs::DiagnosticStatus::ERROR) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR,
+                   "no images for 5 updates: is the camera running? (" +
+                       (depth_sync_       ? depth_sub_.getTopic()
+                        : disparity_sync_ ? disparity_sub_.getTopic()
+                                          : left_sub_.getTopic() + ", " + right_sub_.getTopic()) +
+                       ")");
+  } else if (status.level == diagnostic_msgs::DiagnosticStatus::WARN) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "images below " + std::to_string(min_rate_hz_) + " Hz");
+  } else {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "images coming");
+  }
+  const std::lock_guard<std::mutex> lock(drops_mutex_);
+  status.add("frames dropped as bad", drops_);
+  status.add("last drop", last_drop_.empty() ? std::string("none") : last_drop_);
 }
 
 void StereoVisionNode::PublishDiagnostics(const stand_in_line::perception::DetectionResult& result,

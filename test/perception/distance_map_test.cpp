@@ -185,6 +185,78 @@ TEST(DistanceMap, RollTurnsTheImageBackLevel) {
   }
 }
 
+// The mount from a camera's pose in the base frame (tf's base_link -> optical frame): a point of
+// the base frame, seen by a camera posed by Eigen's own rotations (not by the map's formulas),
+// lands in the distance map where it is, for a fixed camera on a mast tilted down, a pan-tilt
+// head turned and tilted up, and a camera rolled on its mount.
+TEST(DistanceMap, MountFromOpticalPosePutsPointsWhereTheyAre) {
+  const auto calib = Calib();
+  // A level camera's optical frame in the base: x right = -y, y down = -z, z forward = +x.
+  Eigen::Matrix3d level;
+  level << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  struct Case {
+    double pan, tilt, roll;  // [rad] tilt positive = down (REP-103: +pitch about y)
+    Eigen::Vector3d target;  // [m] in the base frame
+  };
+  const std::vector<Case> cases = {{0.0, 0.26, 0.0, {3.3, 0.4, 0.9}},
+                                   {0.5, -0.12, 0.0, {2.4, 1.6, 1.5}},
+                                   {-0.3, 0.1, 0.15, {2.8, -0.6, 1.1}},
+                                   {0.0, 0.0, -0.2, {2.0, 0.2, 1.3}}};
+  for (const Case& k : cases) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(0.3, 0.1, 1.25);
+    pose.linear() = (Eigen::AngleAxisd(k.pan, Eigen::Vector3d::UnitZ()) *
+                     Eigen::AngleAxisd(k.tilt, Eigen::Vector3d::UnitY()))
+                        .toRotationMatrix() *
+                    level * Eigen::AngleAxisd(k.roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const CameraMount mount = MountFromOpticalPose(pose);
+    EXPECT_NEAR(mount.height_m, 1.25, 1e-9);
+    EXPECT_NEAR(mount.pan_rad, k.pan, 1e-9);
+    EXPECT_NEAR(mount.tilt_rad, k.tilt, 1e-9);
+    EXPECT_NEAR(mount.roll_rad, k.roll, 1e-9);  // about the optical axis, as Eigen turns it
+    const Eigen::Vector3d p = pose.inverse() * k.target;  // in the optical frame
+    ASSERT_GT(p.z(), 0.5);
+    const int u = static_cast<int>(std::lround(calib.cx + calib.fx * p.x() / p.z()));
+    const int v = static_cast<int>(std::lround(calib.cy + calib.fy * p.y() / p.z()));
+    ASSERT_TRUE(u >= 0 && u < 320 && v >= 0 && v < 240) << u << "," << v;
+    cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(0.0F));
+    depth.at<float>(v, u) = static_cast<float>(p.z());
+    const auto map = DistanceMapBuilder({}).BuildFromDepth(depth, calib.Left(), mount);
+    ASSERT_GE(map.Occupied(), 1U);
+    for (int r = 0; r < map.rows; ++r) {
+      for (int c = 0; c < map.cols; ++c) {
+        if (map.at(r, c) <= 0.0F) continue;
+        // The map is in the frame on the floor under the camera, aligned with the base.
+        const Eigen::Vector3d q = map.Point(r, c) + Eigen::Vector3d(0.3, 0.1, 0.0);
+        EXPECT_NEAR(q.x(), k.target.x(), 0.04) << "pan " << k.pan << " tilt " << k.tilt;
+        EXPECT_NEAR(q.y(), k.target.y(), 0.04) << "pan " << k.pan << " tilt " << k.tilt;
+        EXPECT_NEAR(q.z(), k.target.z(), 0.04) << "pan " << k.pan << " tilt " << k.tilt;
+      }
+    }
+  }
+}
+
+TEST(DistanceMap, MountFromOpticalPoseRefusesWhatIsNotACameraPose) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // optical z up: looking at the ceiling
+  pose.translation() = Eigen::Vector3d(0.0, 0.0, 1.2);
+  EXPECT_THROW(MountFromOpticalPose(pose), std::invalid_argument);
+  Eigen::Matrix3d level;
+  level << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  pose.linear() = level;
+  EXPECT_NO_THROW(MountFromOpticalPose(pose));
+  pose.linear() = 2.0 * level;  // not a rotation
+  EXPECT_THROW(MountFromOpticalPose(pose), std::invalid_argument);
+  pose.linear() = -level;  // a reflection
+  EXPECT_THROW(MountFromOpticalPose(pose), std::invalid_argument);
+  pose.linear() = level * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_THROW(MountFromOpticalPose(pose), std::invalid_argument);  // upside down
+  pose.linear() = level;
+  pose.translation().z() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(MountFromOpticalPose(pose), std::invalid_argument);
+  pose.translation().z() = -0.5;  // below the floor
+  EXPECT_THROW(MountFromOpticalPose(pose), std::invalid_argument);
+}
+
 // A mount the grid cannot be built for is an error naming the field, never an out-of-bounds
 // cell: a NaN tilt once indexed the grid with INT_MIN.
 TEST(DistanceMap, RefusesAMountThatIsNotFiniteOrOutOfRange) {

@@ -6,9 +6,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <sensor_msgs/image_encodings.h>
+#include <tf2/LinearMath/Quaternion.h>
 #include <opencv2/imgproc.hpp>
 
 namespace stand_in_line_ros {
@@ -267,6 +270,121 @@ TEST(PoseConversion, RoundTripAndYawOnly) {
 }
 
 // Each pose of a path faces the next point; the last keeps the last segment's heading.
+// tf's base_link -> camera_left_optical of the robot's URDF (pan 0.4 rad, tilt 0.2 rad down)
+// gives the detector's mount; a broken transform is an error.
+TEST(CameraPoseConversion, TransformToMount) {
+  tf2::Quaternion pan_tilt;
+  pan_tilt.setRPY(0.0, 0.2, 0.4);
+  tf2::Quaternion optical;  // the URDF's camera -> optical rotation (rpy -pi/2, 0, -pi/2)
+  optical.setRPY(-M_PI / 2.0, 0.0, -M_PI / 2.0);
+  const tf2::Quaternion q = pan_tilt * optical;
+  geometry_msgs::Transform t;
+  t.translation.x = 0.1;
+  t.translation.y = 0.1;
+  t.translation.z = 1.3;
+  t.rotation.x = q.x();
+  t.rotation.y = q.y();
+  t.rotation.z = q.z();
+  t.rotation.w = q.w();
+  const auto mount = stand_in_line::perception::MountFromOpticalPose(IsometryFromRos(t));
+  EXPECT_NEAR(mount.height_m, 1.3, 1e-9);
+  EXPECT_NEAR(mount.pan_rad, 0.4, 1e-9);
+  EXPECT_NEAR(mount.tilt_rad, 0.2, 1e-9);
+  EXPECT_NEAR(mount.roll_rad, 0.0, 1e-9);
+  t.rotation.w = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(IsometryFromRos(t), std::invalid_argument);
+  t.rotation = geometry_msgs::Quaternion();  // all zero
+  EXPECT_THROW(IsometryFromRos(t), std::invalid_argument);
+}
+
+// stereo_image_proc's disparity: float pixels kept, invalid ones (below min_disparity, NaN)
+// zeroed, the calibration from the left camera_info and T; inconsistent messages name the field.
+TEST(DisparityConversion, ValidPixelsKeptAndTheCalibrationFromInfoAndT) {
+  stand_in_line::perception::StereoCalibration pair;
+  pair.width = 8;
+  pair.height = 4;
+  pair.fx = pair.fy = 200.0;
+  pair.cx = 4.0;
+  pair.cy = 2.0;
+  pair.baseline = 0.2;
+  std_msgs::Header h;
+  h.frame_id = "camera_left_optical";
+  const sensor_msgs::CameraInfo info = ToRos(pair.LeftInfo(), h);
+  cv::Mat px(4, 8, CV_32FC1, cv::Scalar(10.0F));
+  px.at<float>(1, 2) = -1.0F;
+  px.at<float>(2, 3) = std::numeric_limits<float>::quiet_NaN();
+  px.at<float>(3, 4) = 0.5F;  // below min_disparity
+  stereo_msgs::DisparityImage d;
+  d.header = h;
+  d.image = ToRos(px, h);
+  d.f = 200.0F;
+  d.T = 0.2F;
+  d.min_disparity = 1.0F;
+  d.max_disparity = 64.0F;
+  const DisparityInput in = DisparityFromRos(d, info);
+  ASSERT_EQ(in.disparity.type(), CV_32FC1);
+  EXPECT_EQ(in.disparity.at<float>(0, 0), 10.0F);
+  EXPECT_EQ(in.disparity.at<float>(1, 2), 0.0F);
+  EXPECT_EQ(in.disparity.at<float>(2, 3), 0.0F);
+  EXPECT_EQ(in.disparity.at<float>(3, 4), 0.0F);
+  EXPECT_EQ(cv::countNonZero(in.disparity), 32 - 3);
+  EXPECT_DOUBLE_EQ(in.calibration.fx, 200.0);
+  EXPECT_DOUBLE_EQ(in.calibration.cx, 4.0);
+  EXPECT_NEAR(in.calibration.baseline, 0.2, 1e-6);
+  EXPECT_EQ(in.calibration.cx_offset, 0.0);
+  EXPECT_EQ(in.calibration.width, 8);
+
+  const auto refused = [&](stereo_msgs::DisparityImage bad, const std::string& field) {
+    try {
+      DisparityFromRos(bad, info);
+      ADD_FAILURE() << "accepted a disparity with a bad " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  stereo_msgs::DisparityImage bad = d;
+  bad.T = 0.0F;
+  refused(bad, "T =");
+  bad = d;
+  bad.f = std::numeric_limits<float>::infinity();
+  refused(bad, "f =");
+  bad = d;
+  bad.f = 150.0F;
+  refused(bad, "fx");
+  bad = d;
+  bad.image.encoding = "mono8";
+  refused(bad, "encoding");
+  bad = d;
+  bad.image.data.resize(10);
+  refused(bad, "too little data");
+  bad = d;
+  bad.image = ToRos(cv::Mat(5, 8, CV_32FC1, cv::Scalar(3.0F)), h);
+  refused(bad, "differs from camera_info");
+}
+
+TEST(PersonConversion, PoseArrayKeepsOrderPlaceAndFacing) {
+  stand_in_line::PersonArray people;
+  people.header.frame_id = "base_link";
+  people.header.stamp = ros::Time(12.5);
+  for (const auto& [x, y, facing] : {std::tuple{2.0, 0.5, M_PI}, std::tuple{3.0, -1.0, 0.3}}) {
+    stand_in_line::Person p;
+    p.position.x = x;
+    p.position.y = y;
+    p.facing = facing;
+    people.people.push_back(p);
+  }
+  const geometry_msgs::PoseArray poses = PosesToRos(people);
+  EXPECT_EQ(poses.header.frame_id, "base_link");
+  EXPECT_EQ(poses.header.stamp, ros::Time(12.5));
+  ASSERT_EQ(poses.poses.size(), 2U);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(poses.poses[i].position.x, people.people[i].position.x);
+    EXPECT_EQ(poses.poses[i].position.y, people.people[i].position.y);
+    EXPECT_NEAR(std::remainder(FromRos(poses.poses[i]).yaw - people.people[i].facing, 2 * M_PI),
+                0.0, 1e-9);
+  }
+}
+
 TEST(PathConversion, PosesFaceTheNextPoint) {
   std_msgs::Header header;
   header.frame_id = "map";

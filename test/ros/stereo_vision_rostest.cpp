@@ -170,8 +170,19 @@ TEST_F(StereoVisionTest, PublishedPairGivesThePeople) {
   EXPECT_EQ(arrow, 2);
 
   // Diagnostics: the stage timings and the count.
-  ASSERT_TRUE(SpinUntil([this] { return !diagnostics_.empty(); }, 5.0));
-  const auto& status = diagnostics_.back().status.at(0);
+  // (The per-frame "detection" status, not the updater's periodic "camera" one.)
+  const auto detection = [this]() -> const diagnostic_msgs::DiagnosticStatus* {
+    for (auto it = diagnostics_.rbegin(); it != diagnostics_.rend(); ++it) {
+      for (const auto& s : it->status) {
+        if (s.name.size() >= 11 && s.name.compare(s.name.size() - 11, 11, ": detection") == 0) {
+          return &s;
+        }
+      }
+    }
+    return nullptr;
+  };
+  ASSERT_TRUE(SpinUntil([&] { return detection() != nullptr; }, 5.0));
+  const auto& status = *detection();
   std::map<std::string, std::string> values;
   for (const auto& kv : status.values) values[kv.key] = kv.value;
   EXPECT_EQ(values["people"], "2");

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 namespace stand_in_line::perception {
 
 // One camera_info file, as ROS stores it (row-major matrices).
@@ -87,5 +89,15 @@ struct CameraMount {
 // and its value otherwise; every entry point that is handed a mount (DistanceMapBuilder,
 // PeopleDetector) checks it, so that a NaN angle is an error, not an out-of-bounds cell.
 void CheckMount(const CameraMount& mount);
+
+// The mount of a camera from its optical frame's pose in the robot's level base frame (REP-103:
+// base x forward, y left, z up on the floor; the optical frame z along the optical axis, x right,
+// y down), e.g. tf's base_link -> camera_left_optical: the height is the pose's z, and pan, tilt
+// and roll are the angles whose rotation (the distance map's: perception/distance_map.cpp) maps
+// the optical frame onto the base's. This is what lets a fixed camera tilted on a mast and a
+// pan-tilt head be handled alike. Throws std::invalid_argument when the pose is not a rotation
+// (not orthonormal to 1e-3, or a reflection) or gives a mount CheckMount refuses (a camera
+// looking straight down, rolled past 90 degrees, or below the floor), naming what is wrong.
+CameraMount MountFromOpticalPose(const Eigen::Isometry3d& optical_in_base);
 
 }  // namespace stand_in_line::perception

@@ -10,6 +10,7 @@
 
 #include <geometry_msgs/Point.h>
 #include <geometry_msgs/Pose.h>
+#include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
@@ -19,8 +20,10 @@
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/Range.h>
 #include <std_msgs/Header.h>
+#include <stereo_msgs/DisparityImage.h>
 #include <visualization_msgs/Marker.h>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <boost/array.hpp>
 #include <opencv2/core.hpp>
 
@@ -39,6 +42,10 @@ namespace stand_in_line_ros {
 
 stand_in_line::Person ToRos(const stand_in_line::perception::DetectedPerson& person,
                             const stand_in_line::perception::PersonErrorModel& model);
+// The people as a geometry_msgs/PoseArray for consumers that know no stand_in_line message (rviz,
+// trackers): each person's body centre on the floor (z = 0) and facing as a yaw, in order, with
+// the array's header.
+geometry_msgs::PoseArray PosesToRos(const stand_in_line::PersonArray& people);
 stand_in_line::PersonArray ToRos(
     const std::vector<stand_in_line::perception::DetectedPerson>& people,
     const std_msgs::Header& header, const stand_in_line::perception::PersonErrorModel& model);
@@ -83,6 +90,19 @@ sensor_msgs::CameraInfo ToRos(const stand_in_line::perception::CameraInfo& info,
 // a rectified horizontal pair (perception::StereoCalibration::FromCameraInfo).
 stand_in_line::perception::StereoCalibration CalibrationFromRos(
     const sensor_msgs::CameraInfo& left, const sensor_msgs::CameraInfo& right);
+// stereo_image_proc's disparity (stereo_msgs/DisparityImage: 32FC1 [px], Z = f T / d, the
+// principal points' offset already taken out) with the left camera_info of the same rectified
+// pair, as what PeopleDetector::DetectFromDisparity takes: the disparity as CV_32FC1 [px] with
+// every pixel below min_disparity or not finite set to 0 (invalid), and the pair's calibration
+// (the left P's intrinsics, the baseline T, cx_offset 0). Throws std::invalid_argument naming
+// the field when the encoding is not 32FC1, the sizes differ, f or T is not finite and > 0, or f
+// differs from the camera_info's fx by more than 1 %.
+struct DisparityInput {
+  cv::Mat disparity;  // CV_32FC1 [px]
+  stand_in_line::perception::StereoCalibration calibration;
+};
+DisparityInput DisparityFromRos(const stereo_msgs::DisparityImage& disparity,
+                                const sensor_msgs::CameraInfo& left);
 
 // The map as map_server serves it: free 0, occupied 100, unknown -1, row 0 at the origin (the
 // grid's j = 0), the metadata's resolution and origin (x, y, yaw).
@@ -103,6 +123,9 @@ stand_in_line::Pose2 FromRos(const geometry_msgs::Pose2D& pose);
 std_msgs::Header MakeHeader(const ros::Time& stamp, const std::string& frame);
 // A rotation of `yaw` [rad] about +z.
 geometry_msgs::Quaternion YawToRos(double yaw);
+// A transform as a rigid motion (the quaternion normalised). Throws std::invalid_argument when a
+// field is not finite or the quaternion is far from unit length (|q| outside [0.9, 1.1]).
+Eigen::Isometry3d IsometryFromRos(const geometry_msgs::Transform& transform);
 // A planar covariance of (x [m], y [m], yaw [rad]) as the row-major 6x6 of a pose over (x, y, z,
 // roll, pitch, yaw); z, roll and pitch get `fixed_variance` on the diagonal (a base on the floor
 // knows them: 0, or a small value that keeps the matrix regular), the rest 0.

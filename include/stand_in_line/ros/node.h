@@ -45,7 +45,8 @@ class NodeParams {
   std::string ConfigPath();
 
   // Throws OptionError naming every private parameter that is set but was neither read nor
-  // listed in `also_known` (e.g. the parameters a dynamic_reconfigure server keeps under ~).
+  // listed in `also_known` (e.g. the parameters a dynamic_reconfigure server keeps under ~);
+  // diagnostic_updater's ~diagnostic_period is known to every node (ros/diagnostics.h).
   void Finish(const std::vector<std::string>& also_known = {});
 
   const ros::NodeHandle& handle() const { return nh_; }
