@@ -31,6 +31,11 @@ BaseControlNode::BaseControlNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   cmd_pub_ = nh.advertise<geometry_msgs::Twist>("base/cmd_vel", 10);
   blocked_pub_ = nh.advertise<std_msgs::Bool>("base/blocked", 10);
   cmd_sub_ = nh.subscribe("cmd_vel", 10, &BaseControlNode::OnCmdVel, this);
+  readings_timeout_s_ = options.base_control.readings_timeout_s;
+  health_ = std::make_unique<NodeDiagnostics>(nh, private_nh, "base");
+  health_->Add("guard", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    GuardStatus(status);
+  });
   timer_ = nh.createTimer(ros::Duration(1.0 / rate_hz), &BaseControlNode::OnTimer, this);
   ROS_INFO("base_control: up to %.2f m/s, %.2f rad/s, clearance %.2f m, %.0f Hz",
            options.base_control.max_v, options.base_control.max_w, options.base_control.clearance_m,
@@ -55,6 +60,7 @@ void BaseControlNode::OnTimer(const ros::TimerEvent& event) {
   if (have_command_ && (now - command_time_).toSec() <= cmd_timeout_s_) command = command_;
   const stand_in_line::navigation::BaseControlOutput out =
       control_->Step(now.toSec(), command, ranges_->Readings(), ranges_->Time(), ranges_->Bumped());
+  last_ = out;
   geometry_msgs::Twist twist;
   twist.linear.x = out.velocity.v;
   twist.angular.z = out.velocity.w;
@@ -76,6 +82,28 @@ void BaseControlNode::OnTimer(const ros::TimerEvent& event) {
     }
     stop_reason_ = why;
   }
+}
+
+void BaseControlNode::GuardStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  const double age = ros::Time::now().toSec() - ranges_->Time();  // inf before any reading
+  using diagnostic_msgs::DiagnosticStatus;
+  if (!(age <= readings_timeout_s_)) {
+    status.summary(DiagnosticStatus::ERROR,
+                   std::isfinite(age) ? "range readings stale: no translation (is the base "
+                                        "driver or the sim publishing scan and sonar?)"
+                                      : "no range readings yet: no translation (scan, sonar/<i>)");
+  } else if (last_.bumped) {
+    status.summary(DiagnosticStatus::WARN, "held by the bumper");
+  } else if (last_.blocked) {
+    status.summary(DiagnosticStatus::WARN, "translation stopped by an obstacle");
+  } else {
+    status.summary(DiagnosticStatus::OK, "guarding");
+  }
+  status.add("readings age [s]", std::isfinite(age) ? std::to_string(age) : std::string("never"));
+  status.add("nearest return to the rim [m]", last_.nearest_m);
+  status.add("free travel [m]", last_.free_travel_m);
+  status.add("command v [m/s]", last_.velocity.v);
+  status.add("command w [rad/s]", last_.velocity.w);
 }
 
 }  // namespace stand_in_line_ros

@@ -1,7 +1,10 @@
 #include "stand_in_line/ros/navigation_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include <Eigen/Eigenvalues>
 
 #include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/Twist.h>
@@ -106,6 +109,10 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   server_->registerGoalCallback([this] { OnGoal(); });
   server_->registerPreemptCallback([this] { OnPreempt(); });
   server_->start();
+  health_ = std::make_unique<NodeDiagnostics>(nh, private_nh, "localization");
+  health_->Add("localization", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    LocalizationStatus(status);
+  });
   ROS_INFO("navigation: map %d x %d at %.3f m, %d particles%s", map_.Width(), map_.Height(),
            map_.Resolution(), options_.particle_filter.particles,
            initial_pose_ ? "" : ", starting at the first odometry pose");
@@ -136,6 +143,7 @@ void NavigationNode::OnOdom(const nav_msgs::Odometry& odom) {
         odom_sub_.getTopic().c_str(), o.x, o.y, o.yaw, estimate_.x, estimate_.y, estimate_.yaw);
     localizer_->Reanchor(o);
   }
+  last_odom_ = ros::Time::now();
   const bool fresh = odom.header.stamp.toSec() - ranges_->Time() <= readings_timeout_s_;
   const stand_in_line::RangeReadings readings = ranges_->Readings();
   localizer_->Update(o, fresh ? &readings : nullptr, hold_);
@@ -319,6 +327,40 @@ void NavigationNode::StepNavigator(const ros::Time& stamp) {
   feedback.base_position.header.frame_id = map_frame_;
   feedback.base_position.pose = ToRos(estimate_);
   server_->publishFeedback(feedback);
+}
+
+void NavigationNode::LocalizationStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  using diagnostic_msgs::DiagnosticStatus;
+  constexpr double kOdometryTimeoutS = 2.0;
+  constexpr double kWarnSigmaM = 0.5;  // issue 16's bound on the error at any time
+  const double since = have_odom_ ? (ros::Time::now() - last_odom_).toSec() : -1.0;
+  if (!have_odom_ || since > kOdometryTimeoutS) {
+    status.summary(DiagnosticStatus::ERROR,
+                   have_odom_ ? "no odometry for " + std::to_string(static_cast<int>(since)) +
+                                    " s (" + odom_sub_.getTopic() + "): is the base driver running?"
+                              : "no odometry yet (" + odom_sub_.getTopic() + ")");
+    status.add("odometry age [s]", have_odom_ ? std::to_string(since) : std::string("never"));
+    return;
+  }
+  const Eigen::Matrix3d cov = localizer_->Covariance();
+  // The position's standard deviation along its worst axis.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> xy(cov.topLeftCorner<2, 2>());
+  const double sigma = std::sqrt(std::max(0.0, xy.eigenvalues().maxCoeff()));
+  if (sigma > kWarnSigmaM) {
+    status.summary(DiagnosticStatus::WARN, "uncertain: the position's standard deviation is " +
+                                               std::to_string(sigma) + " m");
+  } else {
+    status.summary(DiagnosticStatus::OK,
+                   hold_ ? "localized (dead reckoning while in line)" : "localized");
+  }
+  status.add("x [m]", estimate_.x);
+  status.add("y [m]", estimate_.y);
+  status.add("yaw [rad]", estimate_.yaw);
+  status.add("position sigma [m]", sigma);
+  status.add("yaw sigma [rad]", std::sqrt(std::max(0.0, cov(2, 2))));
+  status.add("dead reckoning (hold)", hold_ ? "true" : "false");
+  status.add("goal active", active_ ? "true" : "false");
+  status.add("odometry age [s]", since);
 }
 
 }  // namespace stand_in_line_ros

@@ -48,6 +48,13 @@ PanTiltNode::PanTiltNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
                                                     options_.max_speed_rad_s);
   joints_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
   command_sub_ = nh.subscribe("pan_tilt/command", 10, &PanTiltNode::OnCommand, this);
+  health_ = std::make_unique<NodeDiagnostics>(nh, private_nh, "pan-tilt head");
+  health_->Add("head", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, stepped_ ? "moving" : "starting");
+    status.add(pan_joint_ + " [rad]", controller_->pan());
+    status.add(tilt_joint_ + " [rad]", controller_->tilt());
+    status.add("targets clamped to the limits", clamped_);
+  });
   timer_ = nh.createTimer(ros::Duration(1.0 / options_.rate_hz), &PanTiltNode::OnTimer, this);
   ROS_INFO("pan_tilt: %s and %s at up to %.2f / %.2f rad/s, %.0f Hz", pan_joint_.c_str(),
            tilt_joint_.c_str(), controller_->pan_speed_limit(), controller_->tilt_speed_limit(),
@@ -74,6 +81,7 @@ void PanTiltNode::OnCommand(const sensor_msgs::JointState& command) {
         continue;
       }
       if (!inside) {
+        ++clamped_;
         ROS_WARN("pan_tilt: %s target %.3f rad is outside the URDF's limits; clamped",
                  command.name[i].c_str(), target);
       }

@@ -79,6 +79,17 @@ TextToSpeechNode::TextToSpeechNode(ros::NodeHandle nh, ros::NodeHandle private_n
   next_number_ = HighestNumber(output_dir_) + 1;
   done_pub_ = nh.advertise<std_msgs::String>("speech/done", 10);
   file_pub_ = nh.advertise<std_msgs::String>("speech/file", 10);
+  health_ = std::make_unique<NodeDiagnostics>(nh, private_nh, "speech");
+  health_->Add("speech", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    if (failing_) {
+      status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                     "the last utterance failed: " + last_failure_);
+    } else {
+      status.summary(diagnostic_msgs::DiagnosticStatus::OK, play_ ? "speaking" : "writing WAVs");
+    }
+    status.add("utterances", spoken_);
+    status.add("failed", failed_);
+  });
   say_sub_ = nh.subscribe("speech/say", 10, &TextToSpeechNode::OnSay, this);
   ROS_INFO("text_to_speech: voice '%s', WAV files in %s, %s", synthesizer_.options().voice.c_str(),
            output_dir_.c_str(),
@@ -97,13 +108,22 @@ void TextToSpeechNode::OnSay(const std_msgs::String& msg) {
     std_msgs::String file;
     file.data = path;
     file_pub_.publish(file);
+    failing_ = false;
     if (play_) {
       const int rc = stand_in_line::speech::Play(player_, path);
-      if (rc != 0) ROS_WARN("text_to_speech: %s exited with %d", player_.program.c_str(), rc);
+      if (rc != 0) {
+        ROS_WARN("text_to_speech: %s exited with %d", player_.program.c_str(), rc);
+        failing_ = true;
+        last_failure_ = player_.program + " exited with " + std::to_string(rc);
+      }
     }
   } catch (const std::exception& e) {
     ROS_ERROR("text_to_speech: cannot speak \"%s\": %s", msg.data.c_str(), e.what());
+    failing_ = true;
+    last_failure_ = e.what();
   }
+  ++spoken_;
+  if (failing_) ++failed_;
   // Done is published even after a failure, so that a waiting behaviour does not hang; the
   // error is in the log.
   done_pub_.publish(msg);

@@ -177,7 +177,38 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   ROS_INFO("sim: %s, seed %d, %zu people, step %.3f s, real-time factor %.2f%s",
            scenario_path.c_str(), seed, sim_->People().size(), sim_->ControlPeriod(),
            realtime_factor_, realtime_factor_ == 0 ? " (as fast as possible)" : "");
+  health_ = std::make_unique<stand_in_line_ros::NodeDiagnostics>(nh, private_nh, "simulator");
+  health_->Add("simulation", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    SimulationStatus(status);
+  });
   thread_ = std::thread([this] { Run(); });
+}
+
+void SimNode::SimulationStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  double sim = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sim = now_;
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  const bool measured = diag_wall_ >= 0.0 && wall > diag_wall_;
+  const double achieved = measured ? (sim - diag_sim_) / (wall - diag_wall_) : 0.0;
+  diag_sim_ = sim;
+  diag_wall_ = wall;
+  using diagnostic_msgs::DiagnosticStatus;
+  if (!measured) {
+    status.summary(DiagnosticStatus::OK, "starting");
+  } else if (realtime_factor_ > 0.0 && achieved < 0.8 * realtime_factor_) {
+    status.summary(DiagnosticStatus::WARN, "slower than asked: real-time factor " +
+                                               std::to_string(achieved) + " of " +
+                                               std::to_string(realtime_factor_));
+  } else {
+    status.summary(DiagnosticStatus::OK, "running");
+  }
+  status.add("real-time factor achieved", achieved);
+  status.add("real-time factor asked (0: as fast as possible)", realtime_factor_);
+  status.add("sim time [s]", sim);
 }
 
 SimNode::~SimNode() {

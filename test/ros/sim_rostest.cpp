@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
@@ -129,6 +130,26 @@ TEST_F(SimTest, PublishesClockAndSensors) {
   EXPECT_EQ(left_->height, 240u);
   EXPECT_EQ(left_->header.frame_id, "camera_left_optical");
   EXPECT_LT(right_info_->P[3], 0.0);  // Tx = -fx * baseline
+}
+
+// The simulator's health (ros/diagnostics.h): the real-time factor it achieves, against the 2
+// this test asks for, on /diagnostics.
+TEST_F(SimTest, ReportsTheAchievedRealTimeFactor) {
+  std::optional<diagnostic_msgs::DiagnosticStatus> status;
+  ros::Subscriber sub = nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 20, [&status](const diagnostic_msgs::DiagnosticArray::ConstPtr& array) {
+        for (const auto& s : array->status) {
+          if (s.name == "sim: simulation" && s.message != "starting") status = s;
+        }
+      });
+  ASSERT_TRUE(SpinUntil([&] { return status.has_value(); }, 30.0)) << "no sim: simulation status";
+  EXPECT_EQ(status->hardware_id, "simulator");
+  std::map<std::string, std::string> values;
+  for (const auto& kv : status->values) values[kv.key] = kv.value;
+  ASSERT_EQ(values.count("real-time factor achieved"), 1u);
+  EXPECT_GT(std::stod(values["real-time factor achieved"]), 0.1);
+  EXPECT_LT(std::stod(values["real-time factor achieved"]), 5.0);  // paced, not free-running
+  EXPECT_EQ(std::stod(values["real-time factor asked (0: as fast as possible)"]), 2.0);
 }
 
 TEST_F(SimTest, BaseMovesOnCmdVelAndIgnoresNan) {

@@ -14,6 +14,7 @@
 //                  stopped before obstacles (only linear.x and angular.z are set)
 //   base/blocked   std_msgs/Bool         a requested translation was stopped (an obstacle, the
 //                  bump hold or stale readings)
+//   /diagnostics   "<node>: guard" (ros/diagnostics.h): ERROR while the readings are stale
 // Parameters (private; an unknown one is an error):
 //   ~config        navigation YAML (config/navigation.yaml; its base_control section is used);
 //                  default: built-in defaults
@@ -33,6 +34,7 @@
 #include <ros/ros.h>
 
 #include "stand_in_line/navigation/base_control.h"
+#include "stand_in_line/ros/diagnostics.h"
 #include "stand_in_line/ros/range_input.h"
 
 namespace stand_in_line_ros {
@@ -55,6 +57,10 @@ class BaseControlNode {
   bool have_command_ = false;
   ros::Publisher cmd_pub_, blocked_pub_;
   std::string stop_reason_;  // why the last cycle refused a translation (empty: it did not)
+  stand_in_line::navigation::BaseControlOutput last_;  // the last cycle's output
+  double readings_timeout_s_ = 0.5;
+  void GuardStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
+  std::unique_ptr<NodeDiagnostics> health_;
   ros::Subscriber cmd_sub_;
   ros::Timer timer_;
 };

@@ -31,6 +31,7 @@
 // Publishes:
 //   map          nav_msgs/OccupancyGrid  latched, frame map
 //   amcl_pose    geometry_msgs/PoseWithCovarianceStamped  the estimate (x, y, yaw covariance)
+//   /diagnostics "<node>: localization" (ros/diagnostics.h): ERROR without odometry for 2 s
 //   /tf          map -> odom, stamped with the odometry's time + ~transform_tolerance_s
 //   plan         nav_msgs/Path           the current plan (frame map), on every (re)plan
 //   move_base/current_goal  geometry_msgs/PoseStamped  (latched) the goal being driven to, in map
@@ -93,6 +94,7 @@
 #include "stand_in_line/navigation/occupancy_map.h"
 #include "stand_in_line/navigation/particle_filter.h"
 #include "stand_in_line/robot/localizer.h"
+#include "stand_in_line/ros/diagnostics.h"
 #include "stand_in_line/ros/range_input.h"
 
 namespace stand_in_line_ros {
@@ -114,6 +116,7 @@ class NavigationNode {
   bool OnGlobalLocalization(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
   bool OnStaticMap(nav_msgs::GetMap::Request& request, nav_msgs::GetMap::Response& response);
   void PublishParticles(const ros::Time& stamp);
+  void LocalizationStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   stand_in_line::navigation::OccupancyMap map_;
   stand_in_line::navigation::NavigationOptions options_;
@@ -130,6 +133,8 @@ class NavigationNode {
   nav_msgs::OccupancyGrid grid_;  // the map as published (map, static_map)
 
   bool have_odom_ = false;
+  ros::Time last_odom_;  // ROS time the last odometry was taken
+  std::unique_ptr<NodeDiagnostics> health_;
   stand_in_line::Pose2 estimate_;  // map frame, at the last odometry
   bool hold_ = false;              // navigation/hold_localization
   bool base_blocked_ = false;

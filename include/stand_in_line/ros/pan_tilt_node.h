@@ -23,6 +23,7 @@
 #include <sensor_msgs/JointState.h>
 
 #include "stand_in_line/control/pan_tilt.h"
+#include "stand_in_line/ros/diagnostics.h"
 
 namespace stand_in_line_ros {
 
@@ -48,6 +49,8 @@ class PanTiltNode {
   ros::Publisher joints_pub_;
   ros::Subscriber command_sub_;
   ros::Timer timer_;
+  int clamped_ = 0;  // targets clamped to the limits
+  std::unique_ptr<NodeDiagnostics> health_;
 };
 
 }  // namespace stand_in_line_ros

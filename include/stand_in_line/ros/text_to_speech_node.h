@@ -19,11 +19,13 @@
 //                looked up on PATH. Refused at start-up (with "always", or when it names a file
 //                that is not executable) unless it is an executable; shell syntax is refused
 
+#include <memory>
 #include <string>
 
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 
+#include "stand_in_line/ros/diagnostics.h"
 #include "stand_in_line/speech/player.h"
 #include "stand_in_line/speech/speech_synthesizer.h"
 
@@ -47,6 +49,10 @@ class TextToSpeechNode {
   ros::Publisher done_pub_;
   ros::Publisher file_pub_;
   ros::Subscriber say_sub_;
+  int spoken_ = 0, failed_ = 0;
+  std::string last_failure_;
+  bool failing_ = false;  // the last utterance failed (to synthesize, write or play)
+  std::unique_ptr<NodeDiagnostics> health_;
 };
 
 }  // namespace stand_in_line_ros

@@ -35,6 +35,8 @@
 //                             several servers, its post, its servers and which are free (nobody
 //                             there or walking there); what the robot would see of the counters;
 //                             on a change and every ~people_period_s (none without such a line)
+//   /diagnostics              "<node>: simulation" (ros/diagnostics.h): the achieved real-time
+//                             factor, WARN below 80 % of ~realtime_factor
 //   sim/cup_in_holder         std_msgs/Bool         latched; true once the attendant put the cup
 //   sim/people                visualization_msgs/MarkerArray  ground truth in frame map, every
 //                             ~people_period_s: a body cylinder (ns "body") and a facing arrow
@@ -90,6 +92,7 @@
 
 #include "stand_in_line/LineState.h"
 #include "stand_in_line/ServersFree.h"
+#include "stand_in_line/ros/diagnostics.h"
 #include "stand_in_line/sim/robot_model.h"
 #include "stand_in_line/sim/simulation.h"
 
@@ -136,6 +139,10 @@ class SimNode {
   std::shared_ptr<const stand_in_line::sim::RobotModel> robot_;
   std::unique_ptr<stand_in_line::sim::Simulation> sim_;
   double realtime_factor_ = 1.0;
+  // The "simulation" diagnostic: the real-time factor achieved since its last update.
+  void SimulationStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
+  double diag_sim_ = 0.0, diag_wall_ = -1.0;  // sim and wall time at the last update [s]
+  std::unique_ptr<stand_in_line_ros::NodeDiagnostics> health_;
   double camera_period_s_ = 0.8;
   double holder_view_tilt_rad_ = 0.8;
   double cmd_timeout_s_ = 0.5;
