@@ -26,7 +26,7 @@
 
   <!-- respawn: it comes back idle (the goal it ran is lost: its client must send it again). -->
   <node pkg="stand_in_line" type="coffee_task" name="coffee_task" output="screen"
-        respawn="true" respawn_delay="2">
+        respawn="true" respawn_delay="1">
     <param name="package_root" value="$(find stand_in_line)"/>
     <!-- The counters are the scenario's site's (a real robot: a site file). -->
     <param name="site" value="$(arg scenario)"/>
@@ -38,7 +38,7 @@
        cmd_vel). -->
   <!-- respawn: it comes back idle (the goal it ran is lost: its client must send it again). -->
   <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen"
-        respawn="true" respawn_delay="2">
+        respawn="true" respawn_delay="1">
     <param name="package_root" value="$(find stand_in_line)"/>
   </node>
 

@@ -28,7 +28,7 @@
 
   <!-- respawn: it comes back idle (the goal it ran is lost: its client must send it again). -->
   <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen"
-        respawn="true" respawn_delay="2">
+        respawn="true" respawn_delay="1">
     <param name="package_root" value="$(find stand_in_line)"/>
     <!-- The site's map: the behaviour's far or obstructed goals go to move_base (navigation). -->
     <param name="site" value="$(arg scenario)"/>

@@ -27,49 +27,54 @@
   <arg name="sonars" default="24" doc="sonar transducers in the ring (topics sonar/0 ...)"/>
   <arg name="coffee" default="true" doc="run the coffee errand's node (action buy_coffee)"/>
   <arg name="rviz" default="false" doc="true: open rviz with config/stand_in_line.rviz"/>
+  <arg name="stereo_vision" default="true" doc="run the people detector (stereo_vision.launch)"/>
+  <arg name="behaviours" default="true"
+       doc="run the behaviour nodes stand_in_line and coffee_task (sim.launch: false; its callers add their own)"/>
+  <arg name="use_sim_time" default="false"
+       doc="true only under a simulator that publishes /clock (sim.launch includes this file so)"/>
 
-  <param name="/use_sim_time" value="false"/>
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <param name="robot_description" textfile="$(arg urdf)"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"
-        respawn="true" respawn_delay="2"/>
+        respawn="true" respawn_delay="1"/>
 
   <node pkg="stand_in_line" type="base_control" name="base_control" output="screen"
-        respawn="true" respawn_delay="2">
+        respawn="true" respawn_delay="1">
     <param name="config" value="$(find stand_in_line)/config/navigation.yaml"/>
     <param name="sonars" value="$(arg sonars)"/>
   </node>
 
   <node pkg="stand_in_line" type="navigation" name="navigation" output="screen"
-        respawn="true" respawn_delay="2">
+        respawn="true" respawn_delay="1">
     <param name="site" value="$(arg site)"/>
     <param name="config" value="$(find stand_in_line)/config/navigation.yaml"/>
     <param name="sonars" value="$(arg sonars)"/>
   </node>
 
   <node pkg="stand_in_line" type="pan_tilt" name="pan_tilt" output="screen" if="$(arg pan_tilt)"
-        respawn="true" respawn_delay="2">
+        respawn="true" respawn_delay="1">
     <param name="config" value="$(find stand_in_line)/config/pan_tilt.yaml"/>
   </node>
 
   <node pkg="stand_in_line" type="text_to_speech" name="text_to_speech" output="screen"
-        respawn="true" respawn_delay="2">
+        respawn="true" respawn_delay="1">
     <param name="config" value="$(find stand_in_line)/config/speech.yaml"/>
   </node>
 
-  <include file="$(find stand_in_line)/launch/stereo_vision.launch">
+  <include file="$(find stand_in_line)/launch/stereo_vision.launch" if="$(arg stereo_vision)">
     <arg name="camera" value="$(arg camera)"/>
     <arg name="people" value="people"/>
   </include>
 
   <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen"
-        respawn="true" respawn_delay="2">
+        if="$(arg behaviours)" respawn="true" respawn_delay="1">
     <param name="package_root" value="$(find stand_in_line)"/>
     <param name="site" value="$(arg site)"/>
     <param name="sonar_count" value="$(arg sonars)"/>
   </node>
 
   <node pkg="stand_in_line" type="coffee_task" name="coffee_task" output="screen"
-        if="$(arg coffee)" respawn="true" respawn_delay="2">
+        if="$(eval coffee and behaviours)" respawn="true" respawn_delay="1">
     <param name="package_root" value="$(find stand_in_line)"/>
     <param name="site" value="$(arg site)"/>
     <param name="sonar_count" value="$(arg sonars)"/>

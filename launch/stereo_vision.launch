@@ -26,7 +26,7 @@
   <arg name="respawn" default="true" doc="restart the node when it dies"/>
 
   <node pkg="stand_in_line" type="stereo_vision" name="stereo_vision" output="screen"
-        respawn="$(arg respawn)" respawn_delay="2">
+        respawn="$(arg respawn)" respawn_delay="1">
     <param name="config" value="$(arg config)"/>
     <param name="frame_id" value="$(arg base_frame)"/>
     <param name="pose_from_tf" value="true"/>

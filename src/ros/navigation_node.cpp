@@ -34,6 +34,7 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   const auto map_path = params.Get<std::string>("map", "");
   const auto site_path = params.Get<std::string>("site", "");
   const auto initial = params.Get<std::vector<double>>("initial_pose", {});
+  const auto save_pose_period = params.GetInRange<double>("save_pose_period_s", 0.5, 0.0, 60.0);
   spread_.x() = spread_.y() = params.GetInRange<double>("initial_spread_m", 0.1, 0.0, 10.0);
   spread_.z() = params.GetInRange<double>("initial_spread_rad", 0.05, 0.0, M_PI);
   const std::string config = params.ConfigPath();
@@ -109,6 +110,21 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   server_->registerGoalCallback([this] { OnGoal(); });
   server_->registerPreemptCallback([this] { OnPreempt(); });
   server_->start();
+  if (save_pose_period > 0.0) {
+    save_pose_timer_ = nh.createWallTimer(
+        ros::WallDuration(save_pose_period), [this, private_nh](const ros::WallTimerEvent&) {
+          // Only a pose the restarted node accepts (on a free cell): an estimate pushed into a
+          // wall must not make every respawn refuse its parameters.
+          if (!have_odom_ || !(std::abs(estimate_.x) < 1e6) || !(std::abs(estimate_.y) < 1e6) ||
+              map_.StateAt({estimate_.x, estimate_.y}) !=
+                  stand_in_line::navigation::CellState::kFree) {
+            return;
+          }
+          ros::NodeHandle(private_nh)
+              .setParam("initial_pose",
+                        std::vector<double>{estimate_.x, estimate_.y, estimate_.yaw});
+        });
+  }
   health_ = std::make_unique<NodeDiagnostics>(nh, private_nh, "localization");
   health_->Add("localization", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
     LocalizationStatus(status);

@@ -16,7 +16,9 @@
 //     feedback  step (Table 2, 1-8: behavior::TableStep), state (e.g.
 //               "stand_in_line/in_line"), detail (the state's reason), when the state changes
 //     its legs (navigate to the counter and back) go to the move_base action (the navigation
-//     node): SUCCEEDED = arrived, ABORTED/REJECTED/LOST = navigation failed; while a leg runs
+//     node): SUCCEEDED = arrived, ABORTED/REJECTED = navigation failed; LOST (the navigation
+//     node died) or no server = the leg is sent again once move_base is back (the robot waits,
+//     and the errand's time-outs run), failed after ~move_base_wait_s without it; while a leg runs
 //     this node sends no cmd_vel. The counters come from the site (~site). Both nodes send the
 //     short goals robot::Errand routes (robot/motion.h) to move_base the same way.
 // Both: a goal with a non-finite value or an unknown frame is rejected with the reason in the
@@ -41,8 +43,9 @@
 //                  routes the behaviour's short goals (robot::ShortGoalRouter: a far one, or
 //                  one whose straight way a wall or table blocks, goes to move_base as a leg).
 //                  Without it stand_in_line drives every goal directly
-//   ~move_base_wait_s  with ~site: [s] in [0, 600], wait for the move_base server at each leg
-//                  before failing (default 30)
+//   ~move_base_wait_s  with ~site: [s] of ROS time in [0, 600], how long a leg waits for the
+//                  move_base server (at start-up, or after the navigation node died) before it
+//                  fails (default 30)
 //   and BehaviorIo's: ~map_frame, ~base_frame, ~sonar_count, ~pan_joint, ~tilt_joint
 
 #include <cmath>
@@ -166,6 +169,7 @@ class ErrandNode {
   std::string last_feedback_, last_state_;
   std::optional<stand_in_line::Pose2> leg_;  // the move_base goal running
   bool leg_failed_ = false;
+  std::optional<ros::Time> waiting_for_server_;  // since when a leg waits for move_base
   double move_base_wait_s_ = 30;
   double next_cup_frame_ = 0;  // [s] ROS time
   std::unique_ptr<MoveBase> move_base_;
@@ -295,10 +299,25 @@ template <typename Action>
 bool ErrandNode<Action>::SendLeg(const stand_in_line::Pose2& goal) {
   if (!stand_in_line::robot::GoalMoved(leg_, goal)) return true;
   if (!move_base_) return false;  // no site, no legs (the errand then plans none)
-  if (!move_base_->isServerConnected() &&
-      !move_base_->waitForServer(ros::Duration(move_base_wait_s_))) {
-    ROS_ERROR("%s: no move_base action server after %.0f s", Traits::kNode, move_base_wait_s_);
-    return false;
+  // Without a server (not up yet, or the navigation node died and is respawning) the leg waits,
+  // cycle by cycle, without blocking the timer: the errand's own time-outs keep running.
+  if (!move_base_->isServerConnected()) {
+    const ros::Time now = ros::Time::now();
+    if (!waiting_for_server_) {
+      waiting_for_server_ = now;
+      ROS_WARN("%s: no move_base action server: waiting up to %.0f s for it", Traits::kNode,
+               move_base_wait_s_);
+    }
+    if ((now - *waiting_for_server_).toSec() > move_base_wait_s_) {
+      ROS_ERROR("%s: no move_base action server after %.0f s", Traits::kNode, move_base_wait_s_);
+      waiting_for_server_.reset();
+      return false;
+    }
+    return true;
+  }
+  if (waiting_for_server_) {
+    ROS_INFO("%s: move_base is there: sending the leg", Traits::kNode);
+    waiting_for_server_.reset();
   }
   move_base_msgs::MoveBaseGoal g;
   g.target_pose.header.frame_id = io_->map_frame();
@@ -315,9 +334,21 @@ template <typename Action>
 void ErrandNode<Action>::LegOutcome(bool* arrived, bool* failed) {
   const actionlib::SimpleClientGoalState s = move_base_->getState();
   *arrived = s == actionlib::SimpleClientGoalState::SUCCEEDED;
+  *failed = false;
+  // The navigation node died with the goal (LOST), or is gone: not a failed leg. Forget it, so
+  // that SendLeg sends it again when move_base is back (or fails after ~move_base_wait_s).
+  if (s == actionlib::SimpleClientGoalState::LOST ||
+      (!*arrived && !move_base_->isServerConnected())) {
+    ROS_WARN(
+        "%s: move_base lost the leg (is navigation running?): sending it again when it is back",
+        Traits::kNode);
+    leg_.reset();
+    leg_failed_ = false;
+    *arrived = false;
+    return;
+  }
   if (s == actionlib::SimpleClientGoalState::ABORTED ||
-      s == actionlib::SimpleClientGoalState::REJECTED ||
-      s == actionlib::SimpleClientGoalState::LOST) {
+      s == actionlib::SimpleClientGoalState::REJECTED) {
     if (!leg_failed_) ROS_WARN("%s: move_base: %s", Traits::kNode, s.toString().c_str());
     leg_failed_ = true;
   }
@@ -355,7 +386,12 @@ void ErrandNode<Action>::OnTimer(const ros::TimerEvent& /*event*/) {
     in.camera = *cup;
     next_cup_frame_ = in.sensing.time + config_.loop.perception_period_s;
   }
-  if (leg_) LegOutcome(&in.navigation_arrived, &in.navigation_failed);
+  if (leg_) {
+    LegOutcome(&in.navigation_arrived, &in.navigation_failed);
+  } else if (leg_failed_) {
+    in.navigation_failed = true;  // a leg that could not be sent (no move_base in time)
+    leg_failed_ = false;
+  }
   stand_in_line::robot::ErrandDecision d;
   try {
     d = errand_->Step(in);
@@ -365,8 +401,9 @@ void ErrandNode<Action>::OnTimer(const ros::TimerEvent& /*event*/) {
   }
   if (d.leg && d.goal) {
     if (!SendLeg(*d.goal)) leg_failed_ = true;
-  } else if (leg_) {
-    CancelLeg();
+  } else {
+    if (leg_) CancelLeg();
+    waiting_for_server_.reset();
   }
   io_->Act(d.goal, d.velocity, d.pan_tilt, d.speech, in.sensing.robot, !d.leg);
   if (d.line_state) service_ = d.service;

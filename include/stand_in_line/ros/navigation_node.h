@@ -58,7 +58,11 @@
 //   ~site                a site file (robot/site.h), or a simulator scenario (its site): its map;
 //                        one of ~map and ~site is required
 //   ~initial_pose        [x, y, yaw] in map [m, rad]; default the first odometry pose (the
-//                        simulator's odometry starts at the scenario's robot.start)
+//                        simulator's odometry starts at the scenario's robot.start). The node
+//                        writes its estimate back to ~initial_pose every ~save_pose_period_s
+//                        (amcl's save_pose_rate), so that a respawned navigation starts where the
+//                        robot is, not at the odometry's origin
+//   ~save_pose_period_s  [s] of wall time in [0, 60] (0.5; 0: never)
 //   ~initial_spread_m, ~initial_spread_rad  the filter's initial standard deviations (0.1, 0.05)
 //   ~config              navigation YAML (config/navigation.yaml); default: built-in defaults
 //   ~sonars              in [0, 64] (24), ~base_frame ("base_link"), ~odom_frame ("odom"),
@@ -135,6 +139,7 @@ class NavigationNode {
   bool have_odom_ = false;
   ros::Time last_odom_;  // ROS time the last odometry was taken
   std::unique_ptr<NodeDiagnostics> health_;
+  ros::WallTimer save_pose_timer_;
   stand_in_line::Pose2 estimate_;  // map frame, at the last odometry
   bool hold_ = false;              // navigation/hold_localization
   bool base_blocked_ = false;

@@ -1,0 +1,153 @@
+// Losing a module mid-errand (test/ros/faults.test): the coffee errand runs while the test kills
+// navigation while the robot drives to the counter, stereo_vision while it stands in line, and
+// base_control while it drives back, each with `rosnode kill` (coffee_run.launch respawns them
+// 1 s later). Checked: the base
+// stops within 1 s of sim time of each kill while driving (base_control's command watchdog when
+// navigation is gone; the simulated base's own when base_control is), each node comes back, and
+// the errand ends (delivered, or aborted with its reason) within the wall limit: nothing hangs.
+// (A navigation leg resumes after navigation's return: ErrandNode sends a LOST leg again.)
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <actionlib/client/simple_action_client.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+
+#include "rostest_util.h"
+#include "stand_in_line/BuyCoffeeAction.h"
+#include "stand_in_line/sim/scenario.h"
+
+extern char** environ;
+
+namespace {
+
+using Client = actionlib::SimpleActionClient<stand_in_line::BuyCoffeeAction>;
+using stand_in_line_ros::testing::NodeAlive;
+
+// `rosnode kill NODE`, as a user would; true when it exited 0.
+bool Kill(const std::string& node) {
+  std::vector<std::string> args = {"rosnode", "kill", node};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, "rosnode", nullptr, nullptr, argv.data(), environ) != 0) return false;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+// Sleeps (wall) until `done()` or `timeout` [s] of wall time; callbacks run on the AsyncSpinner.
+template <typename Done>
+bool WaitUntil(Done done, double timeout) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+  while (ros::ok() && !done() && ros::WallTime::now() < end) ros::WallDuration(0.02).sleep();
+  return done();
+}
+
+TEST(Faults, LosingAModuleStopsTheBaseTheModuleReturnsAndTheErrandEnds) {
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  std::string scenario_path;
+  ASSERT_TRUE(ros::NodeHandle("~").getParam("scenario", scenario_path));
+  const double wall_limit = ros::NodeHandle("~").param("wall_limit_s", 840.0);
+  const stand_in_line::Pose2 place = stand_in_line::sim::Scenario::Load(scenario_path).order_at;
+
+  std::atomic<double> speed{0.0};  // [m/s] the base's, from the simulator's odometry
+  ros::Subscriber odom_sub =
+      nh.subscribe<nav_msgs::Odometry>("odom", 10, [&speed](const nav_msgs::OdometryConstPtr& o) {
+        speed = std::hypot(o->twist.twist.linear.x, o->twist.twist.angular.z * 0.3);
+      });
+  Client client(nh, "buy_coffee", true);
+  ASSERT_TRUE(client.waitForServer(ros::Duration(60.0)));
+  stand_in_line::BuyCoffeeGoal goal;
+  goal.deliver_to.header.frame_id = "map";
+  goal.deliver_to.pose.position.x = place.x;
+  goal.deliver_to.pose.position.y = place.y;
+  goal.deliver_to.pose.orientation.z = std::sin(place.yaw / 2);
+  goal.deliver_to.pose.orientation.w = std::cos(place.yaw / 2);
+  std::mutex mutex;
+  std::string state, log;
+  client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                  [&](const stand_in_line::BuyCoffeeFeedbackConstPtr& f) {
+                    const std::lock_guard<std::mutex> lock(mutex);
+                    state = f->state;
+                    log += std::to_string(ros::Time::now().toSec()) + " " + f->state + ": " +
+                           f->detail + "\n";
+                  });
+  const auto State = [&] {
+    const std::lock_guard<std::mutex> lock(mutex);
+    return state;
+  };
+  const auto Log = [&] {
+    const std::lock_guard<std::mutex> lock(mutex);
+    return log;
+  };
+  const ros::WallTime start = ros::WallTime::now();
+  const auto left = [&] { return wall_limit - (ros::WallTime::now() - start).toSec(); };
+
+  // Kills `node` once `when()` holds; with `driving`, checks the base stops within 1 s of sim
+  // time. Then waits for the respawned node.
+  const auto kill_and_check = [&](const std::string& node, auto when, bool driving) {
+    ASSERT_TRUE(WaitUntil([&] { return when() || client.getState().isDone(); }, left()))
+        << "never got to kill " << node << ":\n"
+        << Log();
+    ASSERT_FALSE(client.getState().isDone())
+        << "the errand ended before " << node << " was killed:\n"
+        << Log();
+    const double moving = speed;
+    ASSERT_TRUE(Kill(node)) << "rosnode kill " << node << " failed";
+    const ros::Time killed = ros::Time::now();
+    if (driving) {
+      EXPECT_GT(moving, 0.05) << "the base was not driving when " << node << " was killed";
+      const bool stopped = WaitUntil([&] { return speed < 0.02; }, 20.0);
+      const double after = (ros::Time::now() - killed).toSec();
+      EXPECT_TRUE(stopped) << "the base kept moving after " << node << " was killed";
+      EXPECT_LE(after, 1.0) << "the base stopped " << after << " s (sim) after " << node
+                            << " was killed";
+    }
+    // Respawned (1 s later): gone from the master, then back.
+    WaitUntil([&] { return !NodeAlive(node); }, 10.0);
+    EXPECT_TRUE(WaitUntil([&] { return NodeAlive(node); }, 30.0)) << node << " did not come back";
+  };
+
+  const auto driving = [&](const std::string& leg) {
+    return [&, leg] { return State().rfind(leg, 0) == 0 && speed > 0.1; };
+  };
+  kill_and_check("/navigation", driving("navigate_to_counter"), true);
+  kill_and_check(
+      "/stereo_vision", [&] { return State().rfind("stand_in_line", 0) == 0; }, false);
+  kill_and_check("/base_control", driving("navigate_back"), true);
+
+  // Nothing hangs: the errand ends, delivered or aborted with its reason.
+  ASSERT_TRUE(WaitUntil([&] { return client.getState().isDone(); }, left()))
+      << "the errand did not end within " << wall_limit << " s of wall time:\n"
+      << Log();
+  ASSERT_TRUE(client.getResult());
+  // Delivered, or aborted with a reason (issue 20: the errand ends or recovers); which one is
+  // printed for the record.
+  std::printf("faults: errand %s (%s)\n", client.getState().toString().c_str(),
+              client.getResult()->reason.c_str());
+  if (client.getState() != actionlib::SimpleClientGoalState::SUCCEEDED) {
+    EXPECT_FALSE(client.getResult()->reason.empty()) << "aborted without a reason";
+    std::printf("faults: the errand did not recover:\n%s", Log().c_str());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "faults_rostest");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
