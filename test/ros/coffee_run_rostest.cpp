@@ -11,6 +11,7 @@
 #include <string>
 
 #include <actionlib/client/simple_action_client.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
@@ -78,6 +79,16 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
                     log += std::to_string(ros::Time::now().toSec()) + " step " +
                            std::to_string(f->step) + " " + f->state + ": " + f->detail + "\n";
                   });
+  // The errand's health on /diagnostics (ros/diagnostics.h): its states as they run.
+  std::set<std::string> errand_status;
+  ros::Subscriber diagnostics_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 20, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& array) {
+        for (const auto& s : array->status) {
+          if (s.name != "coffee_task: errand") continue;
+          const std::lock_guard<std::mutex> lock(mutex);
+          errand_status.insert(std::to_string(s.level) + " " + s.message);
+        }
+      });
   const ros::WallTime start = ros::WallTime::now();
   ASSERT_TRUE(stand_in_line_ros::testing::WaitUntilDone(client, wall_limit))
       << "not done after " << wall_limit << " s wall\n"
@@ -98,6 +109,9 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
     const std::lock_guard<std::mutex> lock(mutex);
     EXPECT_EQ(stereo_on_in, std::set<std::string>{"stand_in_line"}) << log;
     EXPECT_TRUE(stereo_off_in.count("place_order")) << log;
+    // OK (0) with the leg's and the line's states among them.
+    EXPECT_TRUE(errand_status.count("0 navigate_to_counter")) << log;
+    EXPECT_TRUE(errand_status.count("0 stand_in_line/in_line")) << log;
   }
   std::printf("coffee run: %.0f s wall, %.0f s ROS time\n%s",
               (ros::WallTime::now() - start).toSec(), ros::Time::now().toSec(), log.c_str());

@@ -22,6 +22,8 @@
 //   pan_tilt       "head": the joints' positions and targets
 //   text_to_speech "speech": utterances spoken and failed, WARN after a failure until the next
 //                  success
+//   stand_in_line, coffee_task  "errand": OK idle or the errand's state, WARN while it waits
+//                  without a robot pose or for the move_base server
 
 #include <string>
 

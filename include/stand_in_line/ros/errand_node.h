@@ -33,6 +33,8 @@
 // the line and, for stereo, looks through the stereo pair, robot::Errand::AtLine / Camera).
 // line_state's robot_place: people ahead in line, 0 while ordering and waiting for the cup at the
 // head, -1 otherwise.
+// /diagnostics: "<node>: errand" (ros/diagnostics.h): OK idle or the errand's state, WARN while it
+// waits without a robot pose or for the move_base server.
 // Parameters (private; an unknown one is an error):
 //   ~package_root  the package folder (default: found above the working directory): the robot's
 //                  configuration (robot::RobotConfig: config/robot.yaml, behavior.yaml, ...)
@@ -69,6 +71,7 @@
 #include "stand_in_line/robot/site.h"
 #include "stand_in_line/ros/behavior_io.h"
 #include "stand_in_line/ros/conversions.h"
+#include "stand_in_line/ros/diagnostics.h"
 #include "stand_in_line/ros/node.h"
 
 namespace stand_in_line_ros {
@@ -175,6 +178,8 @@ class ErrandNode {
   std::unique_ptr<MoveBase> move_base_;
   std::unique_ptr<Server> server_;
   ros::Timer timer_;
+  std::string not_sensing_;  // why the last cycle could not sense ("" when it could)
+  std::unique_ptr<NodeDiagnostics> health_;
 };
 
 // --- implementation ---------------------------------------------------------------------------
@@ -201,6 +206,21 @@ ErrandNode<Action>::ErrandNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
       [this](GoalHandle g) { OnCancel(std::move(g)); }, false);
   server_->start();
   timer_ = nh.createTimer(ros::Duration(1.0 / rate), &ErrandNode::OnTimer, this);
+  health_ = std::make_unique<NodeDiagnostics>(nh, private_nh, "behaviour");
+  health_->Add("errand", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    using diagnostic_msgs::DiagnosticStatus;
+    if (!active_ || !errand_) {
+      status.summary(DiagnosticStatus::OK, "idle: waiting for a goal");
+    } else if (!not_sensing_.empty()) {
+      status.summary(DiagnosticStatus::WARN, "waiting: " + not_sensing_);
+    } else if (waiting_for_server_) {
+      status.summary(DiagnosticStatus::WARN, "waiting for the move_base server");
+    } else {
+      status.summary(DiagnosticStatus::OK, last_state_.empty() ? "running" : last_state_);
+    }
+    status.add("state", last_state_);
+    status.add("leg running", leg_ ? "true" : "false");
+  });
   ROS_INFO("%s: action server %s ready, %.0f Hz", Traits::kNode, Traits::kAction, rate);
 }
 
@@ -365,6 +385,7 @@ void ErrandNode<Action>::OnTimer(const ros::TimerEvent& /*event*/) {
   stand_in_line::robot::ErrandInput in;
   std::string why, detail;
   if (!io_->Sense(now, &in.sensing, &why, &detail)) {
+    not_sensing_ = why;
     ROS_WARN_THROTTLE(5.0, "%s: waiting: %s: %s", Traits::kNode, why.c_str(), detail.c_str());
     io_->Stop();
     // The errand decides (its time-outs run, sensing lost too long ends it); the node reports.
@@ -373,6 +394,7 @@ void ErrandNode<Action>::OnTimer(const ros::TimerEvent& /*event*/) {
     if (d.failed) Finish(false, d.reason);
     return;
   }
+  not_sensing_.clear();
   io_->SetPhase(errand_->HoldsLocalization(in.sensing.robot),
                 errand_->Camera() == stand_in_line::behavior::CoffeeCamera::kStereo);
   const stand_in_line::behavior::ServicePoint& service = errand_->Task().services.at(service_);
