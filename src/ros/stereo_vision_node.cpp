@@ -16,9 +16,12 @@
 
 namespace stand_in_line_ros {
 
+using stand_in_line::perception::CameraMount;
 using stand_in_line::perception::DetectedPerson;
+using stand_in_line::perception::DetectionResult;
 using stand_in_line::perception::PeopleDetector;
 using stand_in_line::perception::PerceptionOptions;
+using stand_in_line::perception::PersonErrorModel;
 using visualization_msgs::Marker;
 
 namespace {
@@ -305,12 +308,7 @@ void StereoVisionNode::OnPair(const sensor_msgs::ImageConstPtr& left,
                               const sensor_msgs::ImageConstPtr& right,
                               const sensor_msgs::CameraInfoConstPtr& left_info,
                               const sensor_msgs::CameraInfoConstPtr& right_info) {
-  Arrived();
-  const double start = MonotonicSeconds();
-  stand_in_line::perception::DetectionResult result;
-  stand_in_line::perception::PersonErrorModel model = error_model_;
-  double camera_x = 0.0, camera_y = 0.0;  // [m] the floor under the camera, in frame_id_
-  try {
+  DetectFrame(left->header, "stereo pair", [&](PersonErrorModel* model) {
     const auto calibration = CalibrationFromRos(*left_info, *right_info);
     const cv::Mat l = GreyFromRos(*left);
     const cv::Mat r = GreyFromRos(*right);
@@ -321,22 +319,35 @@ void StereoVisionNode::OnPair(const sensor_msgs::ImageConstPtr& left,
           " (right) do not match the camera_info's " + std::to_string(calibration.width) + "x" +
           std::to_string(calibration.height));
     }
-    model.fx = calibration.fx;
-    model.baseline = calibration.baseline;
-    const stand_in_line::perception::CameraMount mount =
-        MountAt(left->header, &camera_x, &camera_y);
+    model->fx = calibration.fx;
+    model->baseline = calibration.baseline;
+    return [=](const PeopleDetector& detector, const CameraMount& mount) {
+      return detector.Detect(l, r, calibration, mount);
+    };
+  });
+}
+
+void StereoVisionNode::DetectFrame(const std_msgs::Header& header, const char* what,
+                                   const Prepare& prepare) {
+  Arrived();
+  const double start = MonotonicSeconds();
+  DetectionResult result;
+  PersonErrorModel model = error_model_;
+  double camera_x = 0.0, camera_y = 0.0;  // [m] the floor under the camera, in frame_id_
+  try {
+    const auto detect = prepare(&model);
+    const CameraMount mount = MountAt(header, &camera_x, &camera_y);
     const std::lock_guard<std::mutex> lock(mutex_);
     model.ellipse_a_m = options_.hough.ellipse_a_m;
     model.ellipse_b_m = options_.hough.ellipse_b_m;
     model.slice_column_m = options_.landmarks.slice_column_m;
-    result = detector_->Detect(l, r, calibration, mount);
+    result = detect(*detector_, mount);
   } catch (const std::exception& e) {
-    ROS_ERROR("stereo_vision: dropped the stereo pair of %.3f: %s", left->header.stamp.toSec(),
-              e.what());
+    ROS_ERROR("stereo_vision: dropped the %s of %.3f: %s", what, header.stamp.toSec(), e.what());
     Dropped(e.what());
     return;
   }
-  Publish(&result, left->header, model, camera_x, camera_y, start);
+  Publish(&result, header, model, camera_x, camera_y, start);
 }
 
 stand_in_line::perception::CameraMount StereoVisionNode::MountAt(const std_msgs::Header& header,
@@ -370,39 +381,19 @@ stand_in_line::perception::CameraMount StereoVisionNode::MountAt(const std_msgs:
 
 void StereoVisionNode::OnDisparity(const stereo_msgs::DisparityImageConstPtr& disparity,
                                    const sensor_msgs::CameraInfoConstPtr& left_info) {
-  Arrived();
-  const double start = MonotonicSeconds();
-  stand_in_line::perception::DetectionResult result;
-  stand_in_line::perception::PersonErrorModel model = error_model_;
-  double camera_x = 0.0, camera_y = 0.0;  // [m] the floor under the camera, in frame_id_
-  try {
+  DetectFrame(disparity->header, "disparity image", [&](PersonErrorModel* model) {
     const DisparityInput input = DisparityFromRos(*disparity, *left_info);
-    model.fx = input.calibration.fx;
-    model.baseline = input.calibration.baseline;
-    const stand_in_line::perception::CameraMount mount =
-        MountAt(disparity->header, &camera_x, &camera_y);
-    const std::lock_guard<std::mutex> lock(mutex_);
-    model.ellipse_a_m = options_.hough.ellipse_a_m;
-    model.ellipse_b_m = options_.hough.ellipse_b_m;
-    model.slice_column_m = options_.landmarks.slice_column_m;
-    result = detector_->DetectFromDisparity(input.disparity, input.calibration, mount);
-  } catch (const std::exception& e) {
-    ROS_ERROR("stereo_vision: dropped the disparity image of %.3f: %s",
-              disparity->header.stamp.toSec(), e.what());
-    Dropped(e.what());
-    return;
-  }
-  Publish(&result, disparity->header, model, camera_x, camera_y, start);
+    model->fx = input.calibration.fx;
+    model->baseline = input.calibration.baseline;
+    return [input](const PeopleDetector& detector, const CameraMount& mount) {
+      return detector.DetectFromDisparity(input.disparity, input.calibration, mount);
+    };
+  });
 }
 
 void StereoVisionNode::OnDepth(const sensor_msgs::ImageConstPtr& depth,
                                const sensor_msgs::CameraInfoConstPtr& info) {
-  Arrived();
-  const double start = MonotonicSeconds();
-  stand_in_line::perception::DetectionResult result;
-  stand_in_line::perception::PersonErrorModel model = error_model_;
-  double camera_x = 0.0, camera_y = 0.0;  // [m] the floor under the camera, in frame_id_
-  try {
+  DetectFrame(depth->header, "depth image", [&](PersonErrorModel* model) {
     stand_in_line::perception::CameraInfo core;
     core.width = static_cast<int>(info->width);
     core.height = static_cast<int>(info->height);
@@ -411,22 +402,12 @@ void StereoVisionNode::OnDepth(const sensor_msgs::ImageConstPtr& depth,
     const auto camera = stand_in_line::perception::PinholeCamera::FromCameraInfo(core);
     const cv::Mat d = DepthFromRos(*depth);
     // A depth camera's range noise follows the stereo law with its projector's baseline.
-    model.fx = camera.fx;
-    model.baseline = depth_baseline_;
-    const stand_in_line::perception::CameraMount mount =
-        MountAt(depth->header, &camera_x, &camera_y);
-    const std::lock_guard<std::mutex> lock(mutex_);
-    model.ellipse_a_m = options_.hough.ellipse_a_m;
-    model.ellipse_b_m = options_.hough.ellipse_b_m;
-    model.slice_column_m = options_.landmarks.slice_column_m;
-    result = detector_->DetectFromDepth(d, camera, mount);
-  } catch (const std::exception& e) {
-    ROS_ERROR("stereo_vision: dropped the depth image of %.3f: %s", depth->header.stamp.toSec(),
-              e.what());
-    Dropped(e.what());
-    return;
-  }
-  Publish(&result, depth->header, model, camera_x, camera_y, start);
+    model->fx = camera.fx;
+    model->baseline = depth_baseline_;
+    return [=](const PeopleDetector& detector, const CameraMount& mount) {
+      return detector.DetectFromDepth(d, camera, mount);
+    };
+  });
 }
 
 void StereoVisionNode::Publish(stand_in_line::perception::DetectionResult* result,

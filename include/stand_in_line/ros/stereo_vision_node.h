@@ -74,6 +74,7 @@
 // A bad message (encoding, size, calibration) is logged with ROS_ERROR and dropped.
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -131,6 +132,14 @@ class StereoVisionNode {
                                                       sensor_msgs::CameraInfo>;
   void OnDisparity(const stereo_msgs::DisparityImageConstPtr& disparity,
                    const sensor_msgs::CameraInfoConstPtr& left_info);
+  // One frame of any input: `prepare` converts the messages (throwing on a bad one), sets the
+  // error model's fx and baseline, and returns the detection to run with the mount; a bad frame
+  // is logged, counted for the diagnostics and dropped; a good one is published.
+  using Detect = std::function<stand_in_line::perception::DetectionResult(
+      const stand_in_line::perception::PeopleDetector&,
+      const stand_in_line::perception::CameraMount&)>;
+  using Prepare = std::function<Detect(stand_in_line::perception::PersonErrorModel*)>;
+  void DetectFrame(const std_msgs::Header& header, const char* what, const Prepare& prepare);
   // The people, their markers and the diagnostics of one frame; `camera_x`, `camera_y` [m]: the
   // floor under the camera in frame_id_.
   void Publish(stand_in_line::perception::DetectionResult* result, const std_msgs::Header& stamp,
