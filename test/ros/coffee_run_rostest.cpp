@@ -21,6 +21,7 @@
 
 #include "rostest_util.h"
 #include "stand_in_line/BuyCoffeeAction.h"
+#include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/sim/scenario.h"
 
 namespace {
@@ -56,10 +57,7 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
 
   stand_in_line::BuyCoffeeGoal goal;
   goal.deliver_to.header.frame_id = "map";
-  goal.deliver_to.pose.position.x = place.x;
-  goal.deliver_to.pose.position.y = place.y;
-  goal.deliver_to.pose.orientation.z = std::sin(place.yaw / 2);
-  goal.deliver_to.pose.orientation.w = std::cos(place.yaw / 2);
+  goal.deliver_to.pose = stand_in_line_ros::ToRos(place);
   std::set<int> steps;
   std::string log;
   // stereo/enable as it changes, with the errand's state at the time.

@@ -23,6 +23,7 @@
 
 #include "rostest_util.h"
 #include "stand_in_line/BuyCoffeeAction.h"
+#include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/sim/scenario.h"
 
 extern char** environ;
@@ -73,10 +74,7 @@ TEST(Faults, LosingAModuleStopsTheBaseTheModuleReturnsAndTheErrandEnds) {
   ASSERT_TRUE(client.waitForServer(ros::Duration(60.0)));
   stand_in_line::BuyCoffeeGoal goal;
   goal.deliver_to.header.frame_id = "map";
-  goal.deliver_to.pose.position.x = place.x;
-  goal.deliver_to.pose.position.y = place.y;
-  goal.deliver_to.pose.orientation.z = std::sin(place.yaw / 2);
-  goal.deliver_to.pose.orientation.w = std::cos(place.yaw / 2);
+  goal.deliver_to.pose = stand_in_line_ros::ToRos(place);
   std::mutex mutex;
   std::string state, log;
   client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
