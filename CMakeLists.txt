@@ -29,7 +29,8 @@ add_message_files(DIRECTORY msg FILES Person.msg PersonArray.msg LineState.msg L
                   ServersFree.msg)
 add_action_files(DIRECTORY action FILES StandInLine.action BuyCoffee.action)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
-generate_dynamic_reconfigure_options(cfg/StereoVision.cfg)
+generate_dynamic_reconfigure_options(cfg/StereoVision.cfg cfg/Navigation.cfg cfg/BaseControl.cfg
+  cfg/LineModel.cfg)
 
 catkin_package(
   INCLUDE_DIRS include

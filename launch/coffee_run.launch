@@ -28,6 +28,8 @@
   <node pkg="stand_in_line" type="coffee_task" name="coffee_task" output="screen"
         respawn="true" respawn_delay="1">
     <param name="package_root" value="$(find stand_in_line)"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/robot.yaml"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/behavior.yaml"/>
     <!-- The counters are the scenario's site's (a real robot: a site file). -->
     <param name="site" value="$(arg scenario)"/>
   </node>
@@ -40,6 +42,8 @@
   <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen"
         respawn="true" respawn_delay="1">
     <param name="package_root" value="$(find stand_in_line)"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/robot.yaml"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/behavior.yaml"/>
   </node>
 
   <node pkg="stand_in_line" type="order_coffee" name="order_coffee" output="screen"

@@ -30,6 +30,8 @@
   <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen"
         respawn="true" respawn_delay="1">
     <param name="package_root" value="$(find stand_in_line)"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/robot.yaml"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/behavior.yaml"/>
     <!-- The site's map: the behaviour's far or obstructed goals go to move_base (navigation). -->
     <param name="site" value="$(arg scenario)"/>
   </node>

@@ -40,25 +40,25 @@
 
   <node pkg="stand_in_line" type="base_control" name="base_control" output="screen"
         respawn="true" respawn_delay="1">
-    <param name="config" value="$(find stand_in_line)/config/navigation.yaml"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/navigation.yaml"/>
     <param name="sonars" value="$(arg sonars)"/>
   </node>
 
   <node pkg="stand_in_line" type="navigation" name="navigation" output="screen"
         respawn="true" respawn_delay="1">
     <param name="site" value="$(arg site)"/>
-    <param name="config" value="$(find stand_in_line)/config/navigation.yaml"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/navigation.yaml"/>
     <param name="sonars" value="$(arg sonars)"/>
   </node>
 
   <node pkg="stand_in_line" type="pan_tilt" name="pan_tilt" output="screen" if="$(arg pan_tilt)"
         respawn="true" respawn_delay="1">
-    <param name="config" value="$(find stand_in_line)/config/pan_tilt.yaml"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/pan_tilt.yaml"/>
   </node>
 
   <node pkg="stand_in_line" type="text_to_speech" name="text_to_speech" output="screen"
         respawn="true" respawn_delay="1">
-    <param name="config" value="$(find stand_in_line)/config/speech.yaml"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/speech.yaml"/>
   </node>
 
   <include file="$(find stand_in_line)/launch/stereo_vision.launch" if="$(arg stereo_vision)">
@@ -69,6 +69,8 @@
   <node pkg="stand_in_line" type="stand_in_line" name="stand_in_line" output="screen"
         if="$(arg behaviours)" respawn="true" respawn_delay="1">
     <param name="package_root" value="$(find stand_in_line)"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/robot.yaml"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/behavior.yaml"/>
     <param name="site" value="$(arg site)"/>
     <param name="sonar_count" value="$(arg sonars)"/>
   </node>
@@ -76,6 +78,8 @@
   <node pkg="stand_in_line" type="coffee_task" name="coffee_task" output="screen"
         if="$(eval coffee and behaviours)" respawn="true" respawn_delay="1">
     <param name="package_root" value="$(find stand_in_line)"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/robot.yaml"/>
+    <rosparam command="load" file="$(find stand_in_line)/config/behavior.yaml"/>
     <param name="site" value="$(arg site)"/>
     <param name="sonar_count" value="$(arg sonars)"/>
   </node>

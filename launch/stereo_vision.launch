@@ -27,7 +27,7 @@
 
   <node pkg="stand_in_line" type="stereo_vision" name="stereo_vision" output="screen"
         respawn="$(arg respawn)" respawn_delay="1">
-    <param name="config" value="$(arg config)"/>
+    <rosparam command="load" file="$(arg config)"/>
     <param name="frame_id" value="$(arg base_frame)"/>
     <param name="pose_from_tf" value="true"/>
     <param name="input" value="$(arg input)"/>

@@ -39,15 +39,23 @@ OptionReader OptionReader::FromString(const std::string& text, const std::string
   return {node, where};
 }
 
+OptionReader OptionReader::FromParameters(YAML::Node node, const std::string& ns) {
+  OptionReader reader(std::move(node), ns);
+  reader.parameter_names_ = true;
+  return reader;
+}
+
 OptionReader OptionReader::Child(const std::string& key) {
-  if (!node_ || !node_[key]) return {YAML::Node(), KeyPath(key)};
-  used_.push_back(key);
-  return {node_[key], KeyPath(key)};
+  OptionReader child(node_ && node_[key] ? node_[key] : YAML::Node(), KeyPath(key));
+  child.parameter_names_ = parameter_names_;
+  if (node_ && node_[key]) used_.push_back(key);
+  return child;
 }
 
 bool OptionReader::Has(const std::string& key) const { return node_ && node_[key]; }
 
 std::string OptionReader::KeyPath(const std::string& key) const {
+  if (parameter_names_) return where_ + "/" + key;
   // "file.yaml" + key -> "file.yaml: key"; "file.yaml: a" + key -> "file.yaml: a.key".
   if (where_.find(": ") == std::string::npos) return where_ + ": " + key;
   return where_ + "." + key;

@@ -87,6 +87,11 @@ double FreeTravel(const std::vector<Eigen::Vector2d>& points, double v, double w
 
 BaseControl::BaseControl(BaseControlOptions options) : options_(options) { options_.Validate(); }
 
+void BaseControl::SetOptions(const BaseControlOptions& options) {
+  options.Validate();
+  options_ = options;
+}
+
 double BaseControl::StoppingDistance(double v) const {
   const double s = std::abs(v);
   return s * options_.reaction_time_s + s * s / (2.0 * options_.decel_v);

@@ -74,6 +74,14 @@ NavigationOptions NavigationOptions::Load(OptionReader& reader) {
   return o;
 }
 
+void NavigationOptions::Validate() const {
+  particle_filter.Validate();
+  planner.Validate();
+  follower.Validate();
+  base_control.Validate();
+  navigator.Validate();
+}
+
 NavigationOptions NavigationOptions::LoadFile(const std::string& path) {
   OptionReader reader = OptionReader::FromFile(path);
   return Load(reader);

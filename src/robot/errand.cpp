@@ -64,6 +64,14 @@ behavior::CoffeeCamera Errand::Camera() const {
 
 const behavior::StandInLine& Errand::Line() const { return coffee_ ? coffee_->line() : *line_; }
 
+void Errand::SetLineModel(const social::LineModel& model) {
+  if (coffee_) {
+    coffee_->SetLineModel(model);
+  } else {
+    line_->SetLineModel(model);
+  }
+}
+
 ErrandDecision Errand::StepUnsensed(double time, const std::string& missing,
                                     const std::string& hint) {
   if (!unsensed_since_) unsensed_since_ = time;

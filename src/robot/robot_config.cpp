@@ -56,28 +56,49 @@ navigation::GoToGoalOptions GoToGoalOptionsOf(const RobotLoopOptions& loop) {
   return o;
 }
 
+namespace {
+
+void LoadLoop(OptionReader& reader, RobotConfig* c) {
+  OptionReader loop = reader.Child("robot");
+  c->loop = RobotLoopOptions::Load(loop);
+}
+
+void LoadBehaviour(OptionReader& reader, RobotConfig* c) {
+  OptionReader line = reader.Child("stand_in_line");
+  c->line = behavior::StandInLineOptions::Load(line);
+  OptionReader coffee = reader.Child("coffee_task");
+  c->coffee = behavior::CoffeeTaskOptions::Load(coffee);
+  OptionReader model = reader.Child("line_model");
+  c->line_model = social::LineOptions::Load(model);
+}
+
+void LoadOthers(const std::filesystem::path& r, RobotConfig* c) {
+  c->perception = perception::PerceptionOptions::LoadFile((r / "config/perception.yaml").string());
+  c->navigation = navigation::NavigationOptions::LoadFile((r / "config/navigation.yaml").string());
+  c->space = social::PersonalSpace::Load((r / "data/personal_space.yaml").string());
+}
+
+}  // namespace
+
 RobotConfig RobotConfig::Load(const std::string& package_root) {
   const std::filesystem::path r(package_root);
   RobotConfig c;
-  {
-    OptionReader file = OptionReader::FromFile((r / "config/robot.yaml").string());
-    OptionReader loop = file.Child("robot");
-    c.loop = RobotLoopOptions::Load(loop);
-    file.Finish();
-  }
-  c.perception = perception::PerceptionOptions::LoadFile((r / "config/perception.yaml").string());
-  c.navigation = navigation::NavigationOptions::LoadFile((r / "config/navigation.yaml").string());
-  {
-    OptionReader b = OptionReader::FromFile((r / "config/behavior.yaml").string());
-    OptionReader line = b.Child("stand_in_line");
-    c.line = behavior::StandInLineOptions::Load(line);
-    OptionReader coffee = b.Child("coffee_task");
-    c.coffee = behavior::CoffeeTaskOptions::Load(coffee);
-    OptionReader model = b.Child("line_model");
-    c.line_model = social::LineOptions::Load(model);
-    b.Finish();
-  }
-  c.space = social::PersonalSpace::Load((r / "data/personal_space.yaml").string());
+  OptionReader file = OptionReader::FromFile((r / "config/robot.yaml").string());
+  LoadLoop(file, &c);
+  file.Finish();
+  OptionReader b = OptionReader::FromFile((r / "config/behavior.yaml").string());
+  LoadBehaviour(b, &c);
+  b.Finish();
+  LoadOthers(r, &c);
+  return c;
+}
+
+RobotConfig RobotConfig::Load(const std::string& package_root, OptionReader& loop_and_behaviour) {
+  RobotConfig c;
+  LoadLoop(loop_and_behaviour, &c);
+  LoadBehaviour(loop_and_behaviour, &c);
+  loop_and_behaviour.Finish();
+  LoadOthers(package_root, &c);
   return c;
 }
 

@@ -6,6 +6,7 @@
 
 #include "stand_in_line/navigation/navigator.h"  // NavigationOptions
 #include "stand_in_line/ros/node.h"
+#include "stand_in_line/ros/option_sections.h"
 
 namespace stand_in_line_ros {
 
@@ -16,16 +17,14 @@ using stand_in_line::navigation::NavigationOptions;
 BaseControlNode::BaseControlNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : tf_listener_(tf_buffer_) {
   NodeParams params(private_nh);
-  const std::string config = params.ConfigPath();
+  auto config = params.Options(kNavigationSections);
   // The watchdog must bite: a request older than 5 s is no request (the default is 0.5 s).
   const auto rate_hz = params.GetInRange<double>("rate_hz", 10.0, 1.0, 1000.0);
   cmd_timeout_s_ = params.GetInRange<double>("cmd_timeout_s", 0.5, 0.01, 5.0);
   const int sonars = params.GetInRange<int>("sonars", 24, 0, 64);
   const auto base_frame = params.Get<std::string>("base_frame", "base_link");
-  params.Finish();
-  const NavigationOptions options =
-      config.empty() ? NavigationOptions{} : NavigationOptions::LoadFile(config);
-  options.base_control.Validate();
+  params.Finish(ReconfigureNames<stand_in_line::BaseControlConfig>());
+  const auto options = LoadOptions<NavigationOptions>(std::move(config));
   control_ = std::make_unique<BaseControl>(options.base_control);
   ranges_ = std::make_unique<RangeInput>(nh, sonars, base_frame, &tf_buffer_);
   cmd_pub_ = nh.advertise<geometry_msgs::Twist>("base/cmd_vel", 10);
@@ -36,6 +35,24 @@ BaseControlNode::BaseControlNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   health_->Add("guard", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
     GuardStatus(status);
   });
+  stand_in_line::BaseControlConfig shown;
+  shown.max_v = options.base_control.max_v;
+  shown.max_w = options.base_control.max_w;
+  shown.clearance_m = options.base_control.clearance_m;
+  shown.stop_margin_m = options.base_control.stop_margin_m;
+  shown.slow_distance_m = options.base_control.slow_distance_m;
+  reconfigure_ = std::make_unique<Reconfigure<stand_in_line::BaseControlConfig>>(
+      private_nh, shown,
+      [this](const stand_in_line::BaseControlConfig& c) {
+        auto next = control_->Options();
+        next.max_v = c.max_v;
+        next.max_w = c.max_w;
+        next.clearance_m = c.clearance_m;
+        next.stop_margin_m = c.stop_margin_m;
+        next.slow_distance_m = c.slow_distance_m;
+        control_->SetOptions(next);
+      },
+      "base_control: the guard's limits");
   timer_ = nh.createTimer(ros::Duration(1.0 / rate_hz), &BaseControlNode::OnTimer, this);
   ROS_INFO("base_control: up to %.2f m/s, %.2f rad/s, clearance %.2f m, %.0f Hz",
            options.base_control.max_v, options.base_control.max_w, options.base_control.clearance_m,

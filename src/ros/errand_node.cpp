@@ -44,6 +44,10 @@ stand_in_line::robot::RobotConfig LoadRobotConfig(NodeParams* params) {
     throw stand_in_line::OptionError(params->handle().resolveName("package_root") +
                                      ": not set and no package.xml above the working directory");
   }
+  // The loop's and the behaviours' options from the parameters when they were loaded there
+  // (<rosparam command="load"> of config/robot.yaml and config/behavior.yaml), else the files.
+  auto reader = params->Options(kErrandSections);
+  if (reader) return stand_in_line::robot::RobotConfig::Load(root, *reader);
   return stand_in_line::robot::RobotConfig::Load(root);
 }
 

@@ -18,6 +18,7 @@
 #include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/ros/input_checks.h"
 #include "stand_in_line/ros/node.h"
+#include "stand_in_line/ros/option_sections.h"
 
 namespace stand_in_line_ros {
 
@@ -37,7 +38,7 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   const auto save_pose_period = params.GetInRange<double>("save_pose_period_s", 0.5, 0.0, 60.0);
   spread_.x() = spread_.y() = params.GetInRange<double>("initial_spread_m", 0.1, 0.0, 10.0);
   spread_.z() = params.GetInRange<double>("initial_spread_rad", 0.05, 0.0, M_PI);
-  const std::string config = params.ConfigPath();
+  auto config = params.Options(kNavigationSections);
   const int sonars = params.GetInRange<int>("sonars", 24, 0, 64);
   base_frame_ = params.Get<std::string>("base_frame", "base_link");
   odom_frame_ = params.Get<std::string>("odom_frame", "odom");
@@ -52,7 +53,7 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   gate.max_turn_rad_s =
       params.GetInRange<double>("max_odom_turn_rad_s", gate.max_turn_rad_s, 0.01, 100.0);
   odometry_gate_ = stand_in_line::robot::OdometryGate(gate);
-  params.Finish();
+  params.Finish(ReconfigureNames<stand_in_line::NavigationConfig>());
   if (!initial.empty() && initial.size() != 3) {
     throw OptionError("~initial_pose: must be [x, y, yaw], got " + std::to_string(initial.size()) +
                       " numbers");
@@ -74,12 +75,23 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
                         std::to_string(initial[1]) + ") is not on a free cell of the map");
     }
   }
-  options_ = config.empty() ? NavigationOptions{} : NavigationOptions::LoadFile(config);
+  options_ = LoadOptions<NavigationOptions>(std::move(config));
   localizer_ = std::make_unique<stand_in_line::robot::Localizer>(map_, options_.particle_filter,
                                                                  true, spread_);
   navigator_ =
       std::make_unique<Navigator>(map_, options_.planner, options_.follower, options_.navigator);
   ranges_ = std::make_unique<RangeInput>(nh, sonars, base_frame_, &tf_buffer_);
+  stand_in_line::NavigationConfig shown;
+  shown.max_v = options_.follower.max_v;
+  shown.max_w = options_.follower.max_w;
+  shown.goal_tolerance_m = options_.follower.goal_tolerance_m;
+  shown.goal_tolerance_rad = options_.follower.goal_tolerance_rad;
+  shown.inflation_margin_m = options_.planner.inflation_margin_m;
+  shown.clearance_band_m = options_.planner.clearance_band_m;
+  shown.clearance_weight = options_.planner.clearance_weight;
+  reconfigure_ = std::make_unique<Reconfigure<stand_in_line::NavigationConfig>>(
+      private_nh, shown, [this](const stand_in_line::NavigationConfig& c) { ApplyReconfigure(c); },
+      "navigation: speeds and clearances");
 
   map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 10);
@@ -286,10 +298,36 @@ void NavigationNode::OnGoal() {
     return;
   }
   active_ = true;
+  goal_ = g;
   target.header.frame_id = map_frame_;
   target.header.stamp = now;
   goal_pub_.publish(target);
   ROS_INFO("navigation: planned %.1f m to (%.2f, %.2f, %.2f)", plan.length_m, g.x, g.y, g.yaw);
+}
+
+void NavigationNode::ApplyReconfigure(const stand_in_line::NavigationConfig& config) {
+  NavigationOptions next = options_;
+  next.follower.max_v = config.max_v;
+  next.follower.max_w = config.max_w;
+  next.follower.goal_tolerance_m = config.goal_tolerance_m;
+  next.follower.goal_tolerance_rad = config.goal_tolerance_rad;
+  next.planner.inflation_margin_m = config.inflation_margin_m;
+  next.planner.clearance_band_m = config.clearance_band_m;
+  next.planner.clearance_weight = config.clearance_weight;
+  next.Validate();
+  auto navigator = std::make_unique<Navigator>(map_, next.planner, next.follower, next.navigator);
+  options_ = next;
+  navigator_ = std::move(navigator);
+  if (!active_) return;
+  const ros::Time now = ros::Time::now();
+  const auto& plan = navigator_->SetGoal(goal_, true, estimate_, now.toSec());
+  PublishPlan(now);
+  if (!plan.Ok() || navigator_->State() == NavState::kFailed) {
+    Stop();
+    ROS_WARN("navigation: no plan with the new options: %s", plan.message.c_str());
+    server_->setAborted(move_base_msgs::MoveBaseResult(),
+                        "re-planned with new options: " + plan.message);
+  }
 }
 
 void NavigationNode::OnPreempt() {

@@ -5,6 +5,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "stand_in_line/ros/node.h"
+#include "stand_in_line/ros/option_sections.h"
 
 namespace stand_in_line_ros {
 
@@ -32,7 +33,7 @@ JointRange JointRangeFromUrdf(const std::string& urdf_xml, const std::string& jo
 
 PanTiltNode::PanTiltNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   NodeParams params(private_nh);
-  options_ = LoadOptions<PanTiltOptions>(params.ConfigPath());
+  options_ = LoadOptions<PanTiltOptions>(params.Options(kPanTiltKeys));
   pan_joint_ = params.Get<std::string>("pan_joint", "pan_joint");
   tilt_joint_ = params.Get<std::string>("tilt_joint", "tilt_joint");
   params.Finish();

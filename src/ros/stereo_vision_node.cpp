@@ -12,6 +12,7 @@
 
 #include "stand_in_line/ros/input_checks.h"
 #include "stand_in_line/ros/node.h"
+#include "stand_in_line/ros/option_sections.h"
 #include "stand_in_line/ros/pan_tilt_node.h"
 
 namespace stand_in_line_ros {
@@ -121,7 +122,7 @@ visualization_msgs::MarkerArray PeopleMarkers(const std::vector<DetectedPerson>&
 StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : nh_(nh), private_nh_(private_nh) {
   NodeParams params(private_nh_);
-  options_ = LoadOptions<PerceptionOptions>(params.ConfigPath());
+  options_ = LoadOptions<PerceptionOptions>(params.Options(kPerceptionSections));
   frame_id_ = params.Get<std::string>("frame_id", "base_link");
   camera_frame_ = params.Get<std::string>("camera_frame", "");
   pose_from_tf_ = params.Get<bool>("pose_from_tf", false);

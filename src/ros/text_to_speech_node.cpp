@@ -5,6 +5,7 @@
 #include <regex>
 
 #include "stand_in_line/ros/node.h"
+#include "stand_in_line/ros/option_sections.h"
 
 namespace stand_in_line_ros {
 
@@ -37,12 +38,12 @@ bool HavePlaybackDevice() {
   return false;
 }
 
-// The synthesizer is built from ~config first; the body reads the other parameters (and marks
-// ~config read again for Finish).
+// The synthesizer is built from its options first; the body reads the other parameters (and
+// marks the options read again for Finish).
 TextToSpeechNode::TextToSpeechNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : synthesizer_(LoadOptions<SpeechOptions>(NodeParams(private_nh).ConfigPath())) {
+    : synthesizer_(LoadOptions<SpeechOptions>(NodeParams(private_nh).Options(kSpeechKeys))) {
   NodeParams params(private_nh);
-  params.ConfigPath();
+  params.Options(kSpeechKeys);
   output_dir_ = params.Get<std::string>("output_dir", RosHome() + "/speech");
   const auto play = params.Get<std::string>("play", "auto");
   const auto player = params.Get<std::string>("player", "aplay -q");

@@ -18,6 +18,7 @@
 #include "stand_in_line/common/option_fields.h"
 #include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/ros/node.h"
+#include "stand_in_line/ros/option_sections.h"
 
 namespace stand_in_line_ros {
 namespace {
@@ -98,7 +99,8 @@ stand_in_line::ServersFree SimServersFree(const Simulation& sim, const ros::Time
 SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   NodeParams params(private_nh);
   const auto scenario_path = params.Require<std::string>("scenario");
-  std::string config_path = params.ConfigPath();
+  const auto config_path = params.Get<std::string>("config", "");
+  std::optional<OptionReader> reader = params.Options(kSimSections);
   std::string root = stand_in_line::FindPackageRoot(fs::path(scenario_path).parent_path());
   if (root.empty() && !config_path.empty()) {
     root = stand_in_line::FindPackageRoot(fs::path(config_path).parent_path());
@@ -107,7 +109,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
     throw OptionError("no package root (a folder with package.xml) above ~scenario " +
                       scenario_path + " or ~config");
   }
-  if (config_path.empty()) config_path = (fs::path(root) / "config/sim.yaml").string();
+  // Neither parameters nor ~config: the package's own file.
+  if (!reader) reader = OptionReader::FromFile((fs::path(root) / "config/sim.yaml").string());
   const stand_in_line::sim::Scenario scenario = stand_in_line::sim::Scenario::Load(scenario_path);
   int seed = params.Get<int>("seed", -1);
   if (seed < 0) seed = static_cast<int>(scenario.seed);
@@ -128,14 +131,13 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   camera_period_s_ = 1.0 / camera_rate_hz;
 
   // config/sim.yaml: the world (the robot's own loop is the robot's nodes).
-  OptionReader reader = OptionReader::FromFile(config_path);
-  OptionReader s = reader.Child("simulation");
+  OptionReader s = reader->Child("simulation");
   stand_in_line::sim::SimulationOptions options = stand_in_line::sim::SimulationOptions::Load(s);
-  OptionReader c = reader.Child("crowd");
+  OptionReader c = reader->Child("crowd");
   const stand_in_line::sim::CrowdOptions crowd = stand_in_line::sim::CrowdOptions::Load(c);
-  OptionReader b = reader.Child("base");
+  OptionReader b = reader->Child("base");
   const stand_in_line::sim::BaseMotionOptions base = stand_in_line::sim::BaseMotionOptions::Load(b);
-  reader.Finish();
+  reader->Finish();
   if (step_override > 0) {
     options.control_period_s = step_override;
     options.Validate();

@@ -73,6 +73,8 @@ TEST(BadParameters, OutOfRangeParametersStopTheNodeWithOneFatalLineNamingThem) {
   for (const Case& c :
        {Case{"base_control_bad_timeout", "cmd_timeout_s"}, Case{"navigation_bad_sonars", "sonars"},
         Case{"stereo_vision_bad_config", "config"},
+        Case{"navigation_bad_option", "planner/inflaton_margin_m"},
+        Case{"pan_tilt_two_configs", "config"},
         Case{"stereo_vision_bad_transport", "image_transport"},
         Case{"stereo_vision_bad_pose", "pose_from_tf"}}) {
     EXPECT_TRUE(SpinUntil([&] { return !NodeAlive("/" + c.node); }, 30.0)) << c.node << " is up";

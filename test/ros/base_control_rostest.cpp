@@ -95,8 +95,9 @@ class BaseControlTest : public ::testing::Test {
 
 TEST_F(BaseControlTest, ClipsStopsForAnObstacleAndTimesOut) {
   ASSERT_TRUE(log_.WaitConnected(20.0));
-  Request(1.0, 3.0);  // five times the speed limit, nearly four times the turn limit
-  EXPECT_TRUE(OutputIs(0.20, 0.8, 20.0))
+  Request(1.0, 3.0);  // five times the speed limit, over four times the turn limit
+  // 0.7: base_control/max_w as the launch file sets it over navigation.yaml's 0.8.
+  EXPECT_TRUE(OutputIs(0.20, 0.7, 20.0))
       << "base/cmd_vel " << (out_ ? out_->linear.x : NAN) << ", " << (out_ ? out_->angular.z : NAN);
   EXPECT_FALSE(blocked_.value_or(true));
 
@@ -130,6 +131,25 @@ TEST_F(BaseControlTest, NanScanIsLoggedAndTheNodeStaysUp) {
   EXPECT_TRUE(OutputIs(0.1, 0.0, 10.0));
   scan_range_ = 0.10F;
   EXPECT_TRUE(OutputIs(0.0, 0.0, 10.0));
+}
+
+TEST_F(BaseControlTest, ItsLimitsAreTunedLiveAndABadValueIsRefused) {
+  ASSERT_TRUE(log_.WaitConnected(20.0));
+  // What the server shows at start is what the node loaded (base_control/max_w over the file).
+  double shown = 0;
+  ASSERT_TRUE(ros::param::get(std::string(kNode) + "/max_w", shown));
+  EXPECT_NEAR(shown, 0.7, 1e-9);
+  EXPECT_EQ(testing::Reconfigure(kNode, "max_v", 0.12), std::optional<double>(0.12));
+  Request(1.0, 0.0);
+  EXPECT_TRUE(OutputIs(0.12, 0.0, 10.0)) << "base/cmd_vel " << (out_ ? out_->linear.x : NAN);
+  // Below the slow-down ramp's creep speed (approach_v 0.05 m/s): BaseControlOptions::Validate
+  // refuses it, the limit in use stays and the server says so.
+  EXPECT_EQ(testing::Reconfigure(kNode, "max_v", 0.02), std::optional<double>(0.12));
+  EXPECT_TRUE(SpinUntil(
+      [&] { return log_.Count(kNode, rosgraph_msgs::Log::ERROR, "change refused") > 0; }, 10.0));
+  EXPECT_TRUE(OutputIs(0.12, 0.0, 10.0));
+  EXPECT_EQ(testing::Reconfigure(kNode, "max_v", 0.2), std::optional<double>(0.2));
+  EXPECT_TRUE(OutputIs(0.2, 0.0, 10.0));
 }
 
 }  // namespace

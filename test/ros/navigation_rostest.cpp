@@ -13,6 +13,7 @@
 #include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
 #include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/GetMap.h>
@@ -136,6 +137,53 @@ TEST(Navigation, MapTfAndAMoveBaseGoal) {
       30.0))
       << "the 2D Nav Goal was not reached: at " << pose->pose.pose.position.x << ", "
       << pose->pose.pose.position.y;
+}
+
+// The options came from the parameter server (navigation.test sets follower/max_v 0.18 over
+// navigation.yaml); the follower's top speed, tuned live through dynamic_reconfigure, is the
+// speed navigation then asks for; a value the options refuse changes nothing.
+TEST(Navigation, OptionsFromParametersAndTunedLive) {
+  ros::NodeHandle nh;
+  double shown = 0;
+  ASSERT_TRUE(SpinUntil([&] { return ros::param::get("/navigation/max_v", shown); }, 20.0));
+  EXPECT_NEAR(shown, 0.18, 1e-9) << "the reconfigure server does not show the loaded value";
+  double loaded = 0;
+  ASSERT_TRUE(ros::param::get("/navigation/follower/max_v", loaded));
+  EXPECT_NEAR(loaded, 0.18, 1e-9);
+
+  ASSERT_EQ(testing::Reconfigure("/navigation", "max_v", 0.1), std::optional<double>(0.1));
+  // Below the follower's creep speed (min_v 0.03 m/s): refused, 0.1 stays.
+  EXPECT_EQ(testing::Reconfigure("/navigation", "max_v", 0.02), std::optional<double>(0.1));
+  double fastest = 0;
+  auto cmd_sub = nh.subscribe<geometry_msgs::Twist>(
+      "cmd_vel", 100, [&](const geometry_msgs::TwistConstPtr& m) {
+        fastest = std::max(fastest, std::abs(m->linear.x));
+      });
+  actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction> client("move_base", true);
+  ASSERT_TRUE(client.waitForServer(ros::Duration(20.0)));
+  // There (0.8 m east) at the tuned speed, and back at the file's.
+  for (const double x : {32.8, 32.0}) {
+    move_base_msgs::MoveBaseGoal goal;
+    goal.target_pose.header.frame_id = "map";
+    goal.target_pose.header.stamp = ros::Time::now();
+    goal.target_pose.pose.position.x = x;
+    goal.target_pose.pose.position.y = 6.0;
+    goal.target_pose.pose.orientation.w = 1.0;
+    fastest = 0;
+    client.sendGoal(goal);
+    // Spinning this queue meanwhile (the action client has its own), so every cmd_vel counts.
+    ASSERT_TRUE(SpinUntil([&] { return client.getState().isDone(); }, 60.0))
+        << "no result going to x " << x;
+    EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)
+        << client.getState().getText();
+    if (x > 32.5) {
+      EXPECT_LE(fastest, 0.1 + 1e-6);
+      EXPECT_GT(fastest, 0.08) << "never near the tuned top speed";
+      ASSERT_EQ(testing::Reconfigure("/navigation", "max_v", 0.2), std::optional<double>(0.2));
+    } else {
+      EXPECT_GT(fastest, 0.15) << "the speed did not come back";
+    }
+  }
 }
 
 TEST(Navigation, AmclAndMapServerInterfaces) {

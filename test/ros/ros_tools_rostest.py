@@ -202,6 +202,28 @@ class RosTools(unittest.TestCase):
         self.assertEqual(repeated(joints), {}, "joint_states repeat a stamp")
         self.assertEqual(repeated(frames), {}, "/tf repeats a stamp for a frame")
 
+    def test_8_parameters_and_dynparam(self):
+        # The options are on the parameter server, key by key (launch files' rosparam load).
+        rc, out = run(["rosparam", "list"], 30)
+        self.assertEqual(rc, 0, out)
+        for name in ("/navigation/planner/inflation_margin_m", "/base_control/base_control/clearance_m",
+                     "/stereo_vision/clustering/min_points", "/stand_in_line/line_model/max_bend_rad",
+                     "/sim/simulation/control_period_s"):
+            self.assertIn(name, out.split(), "rosparam list has no %s" % name)
+        rc, out = run(["rosparam", "get", "/navigation/follower/max_v"], 30)
+        self.assertEqual(rc, 0, out)
+        self.assertAlmostEqual(float(out.strip()), 0.2)
+        # dynamic_reconfigure's command-line client on base control's guard (a small change, and
+        # back, in the middle of the run).
+        dynparam = ["rosrun", "dynamic_reconfigure", "dynparam"]
+        rc, out = run(dynparam + ["set", "/base_control", "slow_distance_m", "0.45"], 60)
+        self.assertEqual(rc, 0, out)
+        rc, out = run(dynparam + ["get", "/base_control"], 60)
+        self.assertEqual(rc, 0, out)
+        self.assertIn("'slow_distance_m': 0.45", out)
+        rc, out = run(dynparam + ["set", "/base_control", "slow_distance_m", "0.4"], 60)
+        self.assertEqual(rc, 0, out)
+
 
 if __name__ == "__main__":
     rostest.rosrun(PKG, "ros_tools", RosTools, sys.argv)

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <dynamic_reconfigure/DoubleParameter.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Log.h>
 
@@ -43,6 +45,26 @@ ros::Subscriber KeepLatest(ros::NodeHandle& nh, const std::string& topic,
 }
 
 // True when `node` (e.g. "/stereo_vision") is registered with the master.
+// Asks `node`'s dynamic_reconfigure server to set the double `name` to `value` (as rqt_reconfigure
+// and dynparam do: its set_parameters service) and returns the value the server then reports as
+// in use; std::nullopt when the service did not answer.
+inline std::optional<double> Reconfigure(const std::string& node, const std::string& name,
+                                         double value) {
+  dynamic_reconfigure::Reconfigure srv;
+  dynamic_reconfigure::DoubleParameter p;
+  p.name = name;
+  p.value = value;
+  srv.request.config.doubles.push_back(p);
+  if (!ros::service::waitForService(node + "/set_parameters", ros::Duration(20.0)) ||
+      !ros::service::call(node + "/set_parameters", srv)) {
+    return std::nullopt;
+  }
+  for (const auto& d : srv.response.config.doubles) {
+    if (d.name == name) return d.value;
+  }
+  return std::nullopt;
+}
+
 inline bool NodeAlive(const std::string& node) {
   std::vector<std::string> nodes;
   if (!ros::master::getNodes(nodes)) return false;

@@ -181,6 +181,23 @@ class StandInLineNodeTest : public ::testing::Test {
   Client client_;
 };
 
+TEST(StandInLineNode, TheLineModelsTolerancesComeFromParametersAndAreTunedLive) {
+  // The reconfigure server shows what the node loaded: line_model/distance_tolerance_m as
+  // stand_in_line.test sets it over behavior.yaml.
+  double shown = 0;
+  ASSERT_TRUE(testing::SpinUntil(
+      [&] { return ros::param::get("/stand_in_line/distance_tolerance_m", shown); }, 20.0));
+  EXPECT_NEAR(shown, 0.2, 1e-9);
+  EXPECT_EQ(testing::Reconfigure("/stand_in_line", "distance_tolerance_m", 0.25),
+            std::optional<double>(0.25));
+  // A head tolerance of 0 fails LineOptions::Validate: refused, 1.5 (behavior.yaml) stays.
+  EXPECT_EQ(testing::Reconfigure("/stand_in_line", "head_tolerance_m", 0.0),
+            std::optional<double>(1.5));
+  EXPECT_TRUE(testing::NodeAlive("/stand_in_line"));
+  EXPECT_EQ(testing::Reconfigure("/stand_in_line", "distance_tolerance_m", 0.15),
+            std::optional<double>(0.15));
+}
+
 TEST(StandInLineNode, AMisspelledParameterStopsTheNodeWithOneFatalLine) {
   const std::string node = "/stand_in_line_bad_param";
   ASSERT_TRUE(testing::SpinUntil([&] { return !testing::NodeAlive(node); }, 30.0))

@@ -127,6 +127,7 @@ class CoffeeTask {
   CoffeeState state() const { return state_; }
   const std::string& reason() const { return reason_; }
   const StandInLine& line() const { return line_; }
+  void SetLineModel(social::LineModel model) { line_.SetLineModel(std::move(model)); }
 
  private:
   using Handler = void (CoffeeTask::*)(const CoffeeTaskInput&, CoffeeTaskOutput*);

@@ -194,6 +194,9 @@ class StandInLine {
  public:
   // Throws OptionError on bad options and std::invalid_argument on a bad task.
   StandInLine(StandInLineOptions options, social::LineModel model, StandInLineTask task);
+  // The line model from the next Step on (its tolerances tuned live, dynamic_reconfigure); the
+  // line already recognised is judged by it at the next look.
+  void SetLineModel(social::LineModel model) { model_ = std::move(model); }
 
   StandInLineOutput Step(const StandInLineInput& in);
   // A cycle without sensing (no robot pose: the state cannot be stepped), at `time` [s]: the

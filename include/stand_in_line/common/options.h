@@ -29,6 +29,9 @@ class OptionReader {
   static OptionReader FromFile(const std::string& path);
   // Parses YAML text (for tests and embedded defaults).
   static OptionReader FromString(const std::string& text, const std::string& where);
+  // Options that came from a parameter tree named `ns` (a ROS node's private parameters, built
+  // by the ROS layer): keys are named as parameters are, "<ns>/planner/inflation_margin_m".
+  static OptionReader FromParameters(YAML::Node node, const std::string& ns);
 
   // Reads `key` into `*value` when present; leaves the default otherwise. Wrong types throw.
   template <typename T>
@@ -42,12 +45,14 @@ class OptionReader {
   // Throws OptionError listing every key that was present but never read.
   void Finish();
 
-  // Full path of `key` for messages, e.g. "perception.yaml: clustering.min_points".
+  // Full path of `key` for messages, e.g. "perception.yaml: clustering.min_points" (or
+  // "/stereo_vision/clustering/min_points" for options from parameters).
   std::string KeyPath(const std::string& key) const;
 
  private:
   YAML::Node node_;
   std::string where_;
+  bool parameter_names_ = false;  // KeyPath joins with '/' (FromParameters)
   std::vector<std::string> used_;
 };
 

@@ -90,6 +90,9 @@ class BaseControl {
   double StoppingDistance(double v) const;
 
   const BaseControlOptions& Options() const { return options_; }
+  // New limits from the next Step on (dynamic_reconfigure); throws OptionError and keeps the old
+  // ones when `options` fail validation. The bump hold carries over.
+  void SetOptions(const BaseControlOptions& options);
 
  private:
   BaseControlOptions options_;

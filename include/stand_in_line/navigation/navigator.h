@@ -130,6 +130,8 @@ struct NavigationOptions {
   // Sections as the member names, each optional (absent = defaults); unknown keys throw.
   static NavigationOptions Load(OptionReader& reader);
   static NavigationOptions LoadFile(const std::string& path);
+  // Every section's Validate(); throws OptionError naming the first bad key.
+  void Validate() const;
 };
 
 }  // namespace stand_in_line::navigation

@@ -92,6 +92,8 @@ class Errand {
   // The camera the current state looks through.
   behavior::CoffeeCamera Camera() const;
   const behavior::StandInLine& Line() const;
+  // The line-of-people model from the next Step on (behavior::StandInLine::SetLineModel).
+  void SetLineModel(const social::LineModel& model);
   const behavior::StandInLineTask& Task() const { return task_; }
 
  private:

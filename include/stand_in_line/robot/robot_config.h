@@ -81,6 +81,11 @@ struct RobotConfig {
 
   // From the package root's files (above); throws OptionError naming the file and the key.
   static RobotConfig Load(const std::string& package_root);
+  // The same, but with config/robot.yaml's and config/behavior.yaml's sections (robot,
+  // stand_in_line, coffee_task, line_model) read from `loop_and_behaviour` instead (a ROS node's
+  // parameters; absent sections are defaults); the perception, navigation and personal-space
+  // files still come from the package root.
+  static RobotConfig Load(const std::string& package_root, OptionReader& loop_and_behaviour);
 };
 
 }  // namespace stand_in_line::robot

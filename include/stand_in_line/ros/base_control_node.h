@@ -16,8 +16,11 @@
 //                  bump hold or stale readings)
 //   /diagnostics   "<node>: guard" (ros/diagnostics.h): ERROR while the readings are stale
 // Parameters (private; an unknown one is an error):
-//   ~config        navigation YAML (config/navigation.yaml; its base_control section is used);
-//                  default: built-in defaults
+//   ~base_control (and config/navigation.yaml's other sections, unused here)  the options:
+//                  <rosparam command="load" file="config/navigation.yaml"/>, read key by key;
+//   ~config        or that YAML's path instead; neither: built-in defaults
+//   dynamic_reconfigure (cfg/BaseControl.cfg): the speed limits, the clearance, the stop margin
+//                  and the slow-down distance, live
 //   ~rate_hz       [Hz] in [1, 1000] (default 10: the control cycle BaseControl's reaction
 //                  time assumes)
 //   ~cmd_timeout_s [s] in [0.01, 5] (default 0.5)
@@ -33,9 +36,11 @@
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
 
+#include "stand_in_line/BaseControlConfig.h"
 #include "stand_in_line/navigation/base_control.h"
 #include "stand_in_line/ros/diagnostics.h"
 #include "stand_in_line/ros/range_input.h"
+#include "stand_in_line/ros/reconfigure.h"
 
 namespace stand_in_line_ros {
 
@@ -50,6 +55,7 @@ class BaseControlNode {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   std::unique_ptr<stand_in_line::navigation::BaseControl> control_;
+  std::unique_ptr<Reconfigure<stand_in_line::BaseControlConfig>> reconfigure_;
   std::unique_ptr<RangeInput> ranges_;
   double cmd_timeout_s_ = 0.5;
   stand_in_line::Velocity command_;

@@ -38,6 +38,12 @@
 // Parameters (private; an unknown one is an error):
 //   ~package_root  the package folder (default: found above the working directory): the robot's
 //                  configuration (robot::RobotConfig: config/robot.yaml, behavior.yaml, ...)
+//   ~robot, ~stand_in_line, ~coffee_task, ~line_model  config/robot.yaml's and
+//                  config/behavior.yaml's sections, when both are loaded with <rosparam
+//                  command="load">: read key by key instead of those two files (absent
+//                  sections: defaults); perception, navigation and personal space stay files
+//   dynamic_reconfigure (cfg/LineModel.cfg): the line model's tolerances, live (the running
+//                  errand's from its next cycle)
 //   ~rate_hz       behaviour cycles per second of ROS time, in [1, 100] (default 10: the
 //                  trials' 0.1 s)
 //   ~site          the site file (robot/site.h), or a simulator scenario (its site is used):
@@ -63,6 +69,7 @@
 #include <ros/ros.h>
 
 #include "stand_in_line/BuyCoffeeAction.h"
+#include "stand_in_line/LineModelConfig.h"
 #include "stand_in_line/StandInLineAction.h"
 #include "stand_in_line/common/option_fields.h"
 #include "stand_in_line/robot/errand.h"
@@ -73,6 +80,8 @@
 #include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/ros/diagnostics.h"
 #include "stand_in_line/ros/node.h"
+#include "stand_in_line/ros/option_sections.h"
+#include "stand_in_line/ros/reconfigure.h"
 
 namespace stand_in_line_ros {
 
@@ -180,6 +189,7 @@ class ErrandNode {
   ros::Timer timer_;
   std::string not_sensing_;  // why the last cycle could not sense ("" when it could)
   std::unique_ptr<NodeDiagnostics> health_;
+  std::unique_ptr<Reconfigure<stand_in_line::LineModelConfig>> reconfigure_;
 };
 
 // --- implementation ---------------------------------------------------------------------------
@@ -199,12 +209,36 @@ ErrandNode<Action>::ErrandNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
     move_base_wait_s_ = params.GetInRange("move_base_wait_s", move_base_wait_s_, 0.0, 600.0);
   }
   io_ = std::make_unique<BehaviorIo>(nh, &params, IoOptionsOf(config_, kCoffee));
-  params.Finish();
+  params.Finish(ReconfigureNames<stand_in_line::LineModelConfig>());
   if (site_) move_base_ = std::make_unique<MoveBase>(nh, "move_base", true);
   server_ = std::make_unique<Server>(
       nh, Traits::kAction, [this](GoalHandle g) { OnGoal(std::move(g)); },
       [this](GoalHandle g) { OnCancel(std::move(g)); }, false);
   server_->start();
+  stand_in_line::LineModelConfig shown;
+  shown.head_tolerance_m = config_.line_model.head_tolerance_m;
+  shown.distance_tolerance_m = config_.line_model.distance_tolerance_m;
+  shown.facing_tolerance_rad = config_.line_model.facing_tolerance_rad;
+  shown.max_bend_rad = config_.line_model.max_bend_rad;
+  shown.at_service_m = config_.line_model.at_service_m;
+  shown.occupied_join_m = config_.line_model.occupied_join_m;
+  reconfigure_ = std::make_unique<Reconfigure<stand_in_line::LineModelConfig>>(
+      private_nh, shown,
+      [this](const stand_in_line::LineModelConfig& c) {
+        stand_in_line::social::LineOptions next = config_.line_model;
+        next.head_tolerance_m = c.head_tolerance_m;
+        next.distance_tolerance_m = c.distance_tolerance_m;
+        next.facing_tolerance_rad = c.facing_tolerance_rad;
+        next.max_bend_rad = c.max_bend_rad;
+        next.at_service_m = c.at_service_m;
+        next.occupied_join_m = c.occupied_join_m;
+        // Validates: throws, changing nothing, when bad (built before the old one goes).
+        stand_in_line::social::LineModel model(config_.space, next);
+        model_.emplace(std::move(model));
+        config_.line_model = next;
+        if (errand_) errand_->SetLineModel(*model_);
+      },
+      std::string(Traits::kNode) + ": the line model's tolerances");
   timer_ = nh.createTimer(ros::Duration(1.0 / rate), &ErrandNode::OnTimer, this);
   health_ = std::make_unique<NodeDiagnostics>(nh, private_nh, "behaviour");
   health_->Add("errand", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {

@@ -64,7 +64,12 @@
 //                        robot is, not at the odometry's origin
 //   ~save_pose_period_s  [s] of wall time in [0, 60] (0.5; 0: never)
 //   ~initial_spread_m, ~initial_spread_rad  the filter's initial standard deviations (0.1, 0.05)
-//   ~config              navigation YAML (config/navigation.yaml); default: built-in defaults
+//   ~particle_filter, ~planner, ~follower, ~base_control, ~navigator  the options
+//                        (config/navigation.yaml's sections: <rosparam command="load"
+//                        file="config/navigation.yaml"/>), read key by key; or
+//   ~config              that YAML's path, instead; neither: built-in defaults
+//   dynamic_reconfigure (cfg/Navigation.cfg): the follower's speeds and goal tolerances and the
+//                        planner's clearances, live; a change during a goal re-plans it
 //   ~sonars              in [0, 64] (24), ~base_frame ("base_link"), ~odom_frame ("odom"),
 //                        ~map_frame ("map")
 //   ~transform_tolerance_s  [s] in [0, 5] (0.1)
@@ -94,12 +99,14 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
+#include "stand_in_line/NavigationConfig.h"
 #include "stand_in_line/navigation/navigator.h"
 #include "stand_in_line/navigation/occupancy_map.h"
 #include "stand_in_line/navigation/particle_filter.h"
 #include "stand_in_line/robot/localizer.h"
 #include "stand_in_line/ros/diagnostics.h"
 #include "stand_in_line/ros/range_input.h"
+#include "stand_in_line/ros/reconfigure.h"
 
 namespace stand_in_line_ros {
 
@@ -121,6 +128,9 @@ class NavigationNode {
   bool OnStaticMap(nav_msgs::GetMap::Request& request, nav_msgs::GetMap::Response& response);
   void PublishParticles(const ros::Time& stamp);
   void LocalizationStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
+  // Puts the follower's and planner's values of `config` in use (a new navigator; an active goal
+  // is re-planned). Throws OptionError, changing nothing, when they fail validation.
+  void ApplyReconfigure(const stand_in_line::NavigationConfig& config);
 
   stand_in_line::navigation::OccupancyMap map_;
   stand_in_line::navigation::NavigationOptions options_;
@@ -144,7 +154,9 @@ class NavigationNode {
   bool hold_ = false;              // navigation/hold_localization
   bool base_blocked_ = false;
   bool active_ = false;
+  stand_in_line::Pose2 goal_;  // map frame, while active_
   int simple_goals_ = 0;
+  std::unique_ptr<Reconfigure<stand_in_line::NavigationConfig>> reconfigure_;
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;

@@ -11,11 +11,13 @@
 //   }
 
 #include <exception>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <ros/ros.h>
+#include <yaml-cpp/yaml.h>
 
 #include "stand_in_line/common/options.h"
 
@@ -44,6 +46,15 @@ class NodeParams {
   // OptionError when it is set but names no regular file (a directory, nothing).
   std::string ConfigPath();
 
+  // The node's core options, as the project's loader reads them (Options::Load(OptionReader&)).
+  // Either from the parameter server: the private parameters `sections` (the top-level keys of
+  // the node's YAML file, put under ~ by <rosparam command="load" file="config/X.yaml"/>), each
+  // read from the server, so that `rosparam set` before a start and `rosparam get` show what the
+  // node uses; a key the loader does not know is an error naming the parameter
+  // ("/navigation/planner/inflaton_m"). Or from the YAML file named by ~config, as before.
+  // Setting both is an error. std::nullopt when neither is set (the options' defaults).
+  std::optional<stand_in_line::OptionReader> Options(const std::vector<std::string>& sections);
+
   // Throws OptionError naming every private parameter that is set but was neither read nor
   // listed in `also_known` (e.g. the parameters a dynamic_reconfigure server keeps under ~);
   // diagnostic_updater's ~diagnostic_period is known to every node (ros/diagnostics.h).
@@ -56,20 +67,33 @@ class NodeParams {
   std::vector<std::string> used_;
 };
 
-// Loads an options struct with the project's loader: Options::Load(OptionReader&) over the YAML
-// file `path` (unknown keys are errors), then Options::Validate(); an empty path gives the
-// defaults, validated. Throws OptionError naming the file and the key.
+// Loads an options struct with the project's loader: Options::Load(OptionReader&) over `reader`
+// (NodeParams::Options; unknown keys are errors), then Options::Validate(); std::nullopt gives
+// the defaults, validated. Throws OptionError naming the file or parameter and the key.
 template <typename Options>
-Options LoadOptions(const std::string& path) {
+Options LoadOptions(std::optional<stand_in_line::OptionReader> reader) {
   Options options;
-  if (!path.empty()) {
-    auto reader = stand_in_line::OptionReader::FromFile(path);
-    options = Options::Load(reader);
-    reader.Finish();
+  if (reader) {
+    options = Options::Load(*reader);
+    reader->Finish();
   }
   options.Validate();
   return options;
 }
+
+// The same over the YAML file `path` ("" = the defaults).
+template <typename Options>
+Options LoadOptions(const std::string& path) {
+  return LoadOptions<Options>(
+      path.empty() ? std::nullopt
+                   : std::make_optional(stand_in_line::OptionReader::FromFile(path)));
+}
+
+// A parameter value (XmlRpc, as the parameter server holds it) as the YAML the options loader
+// reads: a struct becomes a mapping, an array a sequence, a number its shortest text that reads
+// back to the same double. Throws OptionError for the types YAML options never hold (base64,
+// date-time), naming `name`.
+YAML::Node YamlFromParameter(const XmlRpc::XmlRpcValue& value, const std::string& name);
 
 // $ROS_HOME, or ~/.ros when it is unset (as roslaunch and rosout use it).
 std::string RosHome();

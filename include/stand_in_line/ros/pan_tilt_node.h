@@ -13,7 +13,8 @@
 // Parameters (private unless said; an unknown private one is an error):
 //   robot_description  (global, found by searchParam) the URDF; the joints' <limit> lower, upper
 //                      and velocity bound the motion
-//   ~config            pan-tilt YAML (config/pan_tilt.yaml's keys); default: built-in defaults
+//   ~max_speed_rad_s, ~rate_hz  the options (config/pan_tilt.yaml's keys, loaded with <rosparam
+//                      command="load">); or ~config, that YAML's path; neither: built-in defaults
 //   ~pan_joint, ~tilt_joint  the URDF's joint names (default "pan_joint", "tilt_joint")
 
 #include <memory>

@@ -34,7 +34,9 @@
 //                   counts ("<node>: detection"); and the camera's health ("<node>: camera":
 //                   ros/diagnostics.h)
 // Parameters (private; an unknown one is an error):
-//   ~config           perception YAML (config/perception.yaml's keys); default: built-in defaults
+//   ~stereo, ~distance_map, ~clustering, ... the options (config/perception.yaml's sections,
+//                     loaded with <rosparam command="load">), read key by key; or
+//   ~config           that YAML's path instead; neither: built-in defaults
 //   ~input            "stereo" (default: the rectified pair), "depth" (depth/image_rect) or
 //                     "disparity" (stereo_msgs/DisparityImage on disparity)
 //   ~depth_baseline   [m] a depth camera's projector-to-camera baseline, for the error model's
@@ -70,7 +72,7 @@
 //                     stand_in_line/Person's covariance (perception/person_error.h)
 //                     (in [0, 100] px, [0, 10] m, [0, pi] rad); ~depth_baseline in [0.001, 2] m
 // A parameter out of its range is refused (one FATAL line naming it, exit 1).
-// dynamic_reconfigure (cfg/StereoVision.cfg): the detection thresholds, starting from ~config's.
+// dynamic_reconfigure (cfg/StereoVision.cfg): the detection thresholds, starting from the options'.
 // A bad message (encoding, size, calibration) is logged with ROS_ERROR and dropped.
 
 #include <atomic>

@@ -8,8 +8,9 @@
 //   speech/done   std_msgs/String   the utterance, once its WAV is written (and played)
 //   speech/file   std_msgs/String   the WAV file of that utterance (before done)
 // Parameters (private; an unknown one is an error):
-//   ~config      speech YAML (config/speech.yaml's keys: voice, rate_wpm, pitch, volume,
-//                word_gap_10ms); default: built-in defaults
+//   ~voice, ~rate_wpm, ~pitch, ~volume, ~word_gap_10ms  the options (config/speech.yaml's keys,
+//                loaded with <rosparam command="load">); or ~config, that YAML's path;
+//                neither: built-in defaults
 //   ~output_dir  where the WAV files go (default $ROS_HOME/speech); files are NNNNNN.wav,
 //                numbered on from the highest number already there
 //   ~play        "auto" (default: with aplay when a playback device exists under /dev/snd),

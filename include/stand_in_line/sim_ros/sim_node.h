@@ -58,8 +58,10 @@
 //                      and the server is free; else the request is logged and ignored)
 // Parameters (private; an unknown one is an error):
 //   ~scenario          scenario YAML (data/scenarios/*.yaml; required)
-//   ~config            sim YAML (config/sim.yaml; default: the package's, found above the
-//                      scenario); the package root above it also gives urdf/xavier.urdf,
+//   ~simulation, ~crowd, ~base  the options (config/sim.yaml's sections, loaded with <rosparam
+//                      command="load">), read key by key; or
+//   ~config            sim YAML's path (default: the package's config/sim.yaml, found above
+//                      the scenario); the package root above it also gives urdf/xavier.urdf,
 //                      urdf/xavier_sensors.yaml and data/personal_space.yaml
 //   ~seed              default (or < 0): the scenario's
 //   ~realtime_factor   sim seconds per wall second, in [0, 1000] (default 1.0; 0 = as fast as
