@@ -23,10 +23,20 @@ BaseControlNode::BaseControlNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   cmd_timeout_s_ = params.GetInRange<double>("cmd_timeout_s", 0.5, 0.01, 5.0);
   const int sonars = params.GetInRange<int>("sonars", 24, 0, 64);
   const auto base_frame = params.Get<std::string>("base_frame", "base_link");
+  const auto min_scan_hz = params.GetInRange<double>("min_scan_rate_hz", 5.0, 0.01, 1000.0);
+  const auto min_sonar_hz = params.GetInRange<double>("min_sonar_rate_hz", 1.0, 0.01, 1000.0);
   params.Finish(ReconfigureNames<stand_in_line::BaseControlConfig>());
   const auto options = LoadOptions<NavigationOptions>(std::move(config));
   control_ = std::make_unique<BaseControl>(options.base_control);
   ranges_ = std::make_unique<RangeInput>(nh, sonars, base_frame, &tf_buffer_);
+  scan_rate_ = std::make_unique<TopicRate>("laser scans", min_scan_hz,
+                                           "is the laser driver publishing scan?");
+  if (sonars > 0) {
+    sonar_rate_ = std::make_unique<TopicRate>(
+        "sonar readings", sonars * min_sonar_hz,
+        "is the sonar ring publishing sonar/0 ... sonar/" + std::to_string(sonars - 1) + "?");
+  }
+  ranges_->CountArrivals(scan_rate_.get(), sonar_rate_.get());
   cmd_pub_ = nh.advertise<geometry_msgs::Twist>("base/cmd_vel", 10);
   blocked_pub_ = nh.advertise<std_msgs::Bool>("base/blocked", 10);
   cmd_sub_ = nh.subscribe("cmd_vel", 10, &BaseControlNode::OnCmdVel, this);
@@ -35,6 +45,14 @@ BaseControlNode::BaseControlNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   health_->Add("guard", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
     GuardStatus(status);
   });
+  health_->Add("laser", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    scan_rate_->Run(status);
+  });
+  if (sonar_rate_) {
+    health_->Add("sonar", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+      sonar_rate_->Run(status);
+    });
+  }
   stand_in_line::BaseControlConfig shown;
   shown.max_v = options.base_control.max_v;
   shown.max_w = options.base_control.max_w;

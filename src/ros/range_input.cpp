@@ -57,6 +57,7 @@ bool RangeInput::Mount(const std::string& frame, Pose2* mount, Eigen::Vector2d* 
 }
 
 void RangeInput::OnScan(const sensor_msgs::LaserScan& scan) {
+  if (scan_rate_ != nullptr) scan_rate_->Tick();
   Pose2 mount;
   Eigen::Vector2d xy;
   if (!Mount(scan.header.frame_id, &mount, &xy)) return;
@@ -80,6 +81,7 @@ void RangeInput::OnScan(const sensor_msgs::LaserScan& scan) {
 }
 
 void RangeInput::OnSonar(int index, const sensor_msgs::Range& range) {
+  if (sonar_rate_ != nullptr) sonar_rate_->Tick();
   if (!std::isfinite(range.range)) {
     ROS_WARN_THROTTLE(5.0, "%s: sonar/%d range %g is not finite; skipped",
                       ros::this_node::getName().c_str(), index, range.range);

@@ -176,6 +176,16 @@ StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_n
   health_->Add("camera", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
     CameraStatus(status);
   });
+  people_rate_ = std::make_unique<TopicRate>(
+      "people messages", min_rate_hz_,
+      "no frame detected (a silent camera, or each frame dropped: see the 'camera' status)");
+  health_->Add("people", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    people_rate_->Run(status);  // advances its window on every update, on or off
+    if (!camera_enabled_) {
+      status.summary(diagnostic_msgs::DiagnosticStatus::OK,
+                     "off: stereo/enable is false (the behaviour does not look)");
+    }
+  });
 
   // The server starts from the YAML's values, so that what it shows is what is in use.
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<stand_in_line::StereoVisionConfig>>(
@@ -426,6 +436,7 @@ void StereoVisionNode::Publish(stand_in_line::perception::DetectionResult* resul
     p.head.y += camera_y;
   }
   people_pub_.publish(people);
+  people_rate_->Tick();
   poses_pub_.publish(PosesToRos(people));
   for (DetectedPerson& p : result->people) {
     p = stand_in_line::perception::Transformed(p, camera_x, camera_y, 0.0);

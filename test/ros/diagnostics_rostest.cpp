@@ -13,6 +13,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Bool.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -41,6 +42,7 @@ class Diagnostics : public ::testing::Test {
     right_info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("right/camera_info", 2);
     enable_pub_ = nh_.advertise<std_msgs::Bool>("stereo/enable", 1, true);
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+    scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 10);
     std_msgs::Header h;
     h.frame_id = "camera_left_optical";
     left_ = ToRos(cv::imread(kSample + "/left.png", cv::IMREAD_GRAYSCALE), h);
@@ -92,7 +94,8 @@ class Diagnostics : public ::testing::Test {
 
   ros::NodeHandle nh_;
   ros::Subscriber sub_;
-  ros::Publisher left_pub_, right_pub_, left_info_pub_, right_info_pub_, enable_pub_, odom_pub_;
+  ros::Publisher left_pub_, right_pub_, left_info_pub_, right_info_pub_, enable_pub_, odom_pub_,
+      scan_pub_;
   sensor_msgs::Image left_, right_;
   sensor_msgs::CameraInfo left_info_, right_info_;
   std::map<std::string, DiagnosticStatus> latest_;
@@ -113,14 +116,22 @@ TEST_F(Diagnostics, TheCameraGoesOkThenErrorWhenItStopsAndOffWhenNotLooking) {
         0.5);
   }
   ASSERT_TRUE(ok) << Describe(camera);
+  // Each frame gave a people message: their rate is OK too.
+  const std::string people = "stereo_vision: people";
+  EXPECT_TRUE(Status(people) && Status(people)->level == DiagnosticStatus::OK &&
+              Status(people)->message == "people messages coming")
+      << Describe(people);
   // The camera stops: ERROR within the 5-update window (0.5 s each) and a little more.
   EXPECT_TRUE(WaitFor(camera, DiagnosticStatus::ERROR, 10.0, "is the camera running?"))
       << Describe(camera);
+  EXPECT_TRUE(WaitFor(people, DiagnosticStatus::ERROR, 10.0, "no people messages"))
+      << Describe(people);
   // Not looking: off, OK.
   std_msgs::Bool off;
   off.data = false;
   enable_pub_.publish(off);
   EXPECT_TRUE(WaitFor(camera, DiagnosticStatus::OK, 5.0, "off")) << Describe(camera);
+  EXPECT_TRUE(WaitFor(people, DiagnosticStatus::OK, 5.0, "off")) << Describe(people);
 }
 
 TEST_F(Diagnostics, MissingRangeReadingsAndOdometryAreErrorsUntilOdometryComes) {
@@ -148,6 +159,38 @@ TEST_F(Diagnostics, MissingRangeReadingsAndOdometryAreErrorsUntilOdometryComes) 
         0.1);
   }
   EXPECT_TRUE(localized) << Describe(localization);
+}
+
+TEST_F(Diagnostics, TheLaserAndSonarRatesAreReportedAndASilentOneIsAnError) {
+  const std::string laser = "base_control: laser";
+  const std::string sonar = "base_control: sonar";
+  // No sonar at all (base_control's default ring of 24): ERROR naming the topics.
+  EXPECT_TRUE(WaitFor(sonar, DiagnosticStatus::ERROR, 10.0, "sonar/0 ... sonar/23"))
+      << Describe(sonar);
+  // Scans at 10 Hz (their frame is not in tf here: they count as received all the same).
+  bool ok = false;
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(20.0);
+  while (ros::ok() && !ok && ros::WallTime::now() < end) {
+    sensor_msgs::LaserScan scan;
+    scan.header.stamp = ros::Time::now();
+    scan.header.frame_id = "laser";
+    scan.angle_min = -0.5F;
+    scan.angle_max = 0.5F;
+    scan.angle_increment = 0.1F;
+    scan.range_max = 4.0F;
+    scan.ranges.assign(11, 2.0F);
+    scan_pub_.publish(scan);
+    ok = SpinUntil(
+        [&] {
+          return Status(laser) && Status(laser)->level == DiagnosticStatus::OK &&
+                 Status(laser)->message == "laser scans coming";
+        },
+        0.1);
+  }
+  EXPECT_TRUE(ok) << Describe(laser);
+  // The laser stops: ERROR.
+  EXPECT_TRUE(WaitFor(laser, DiagnosticStatus::ERROR, 10.0, "is the laser driver publishing"))
+      << Describe(laser);
 }
 
 }  // namespace

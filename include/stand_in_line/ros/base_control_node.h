@@ -25,6 +25,9 @@
 //                  time assumes)
 //   ~cmd_timeout_s [s] in [0.01, 5] (default 0.5)
 //   ~sonars        transducers in the ring, in [0, 64] (default 24)
+//   ~min_scan_rate_hz   [Hz] in [0.01, 1000]: the laser's "laser" status warns below (default 5)
+//   ~min_sonar_rate_hz  [Hz] per transducer in [0.01, 1000]: the "sonar" status warns below
+//                  ~sonars times this (default 1; no status with ~sonars 0)
 // A parameter out of its range is refused (one FATAL line naming it, exit 1).
 //   ~base_frame    (default "base_link")
 
@@ -54,6 +57,7 @@ class BaseControlNode {
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
+  std::unique_ptr<TopicRate> scan_rate_, sonar_rate_;  // before ranges_, which ticks them
   std::unique_ptr<stand_in_line::navigation::BaseControl> control_;
   std::unique_ptr<Reconfigure<stand_in_line::BaseControlConfig>> reconfigure_;
   std::unique_ptr<RangeInput> ranges_;

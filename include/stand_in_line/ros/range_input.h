@@ -28,6 +28,7 @@
 
 #include "stand_in_line/behavior/range_sensing.h"
 #include "stand_in_line/common/geometry.h"
+#include "stand_in_line/ros/diagnostics.h"
 
 namespace stand_in_line_ros {
 
@@ -43,6 +44,12 @@ class RangeInput {
   double Time() const;
   bool Bumped() const { return bumped_; }
   bool HaveScan() const { return scan_time_ > -1e300; }
+  // Ticks `scan` on every scan message and `sonar` on every sonar/<i> message received, valid or
+  // not (either may be null); both must outlive this object.
+  void CountArrivals(TopicRate* scan, TopicRate* sonar) {
+    scan_rate_ = scan;
+    sonar_rate_ = sonar;
+  }
 
  private:
   void OnScan(const sensor_msgs::LaserScan& scan);
@@ -57,6 +64,8 @@ class RangeInput {
   std::vector<double> sonar_times_;
   double scan_time_ = -1e301;
   bool bumped_ = false;
+  TopicRate* scan_rate_ = nullptr;
+  TopicRate* sonar_rate_ = nullptr;
   ros::Subscriber scan_sub_, bump_sub_;
   std::vector<ros::Subscriber> sonar_subs_;
 };

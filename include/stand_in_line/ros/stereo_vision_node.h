@@ -187,6 +187,7 @@ class StereoVisionNode {
   double min_rate_hz_ = 0.5;
   double max_rate_hz_ = 1e9;
   std::unique_ptr<diagnostic_updater::FrequencyStatus> frames_rate_;
+  std::unique_ptr<TopicRate> people_rate_;  // people messages published
   std::atomic<bool> camera_enabled_{true};
   std::mutex drops_mutex_;
   int drops_ = 0;
