@@ -16,7 +16,7 @@ set(SIL_ROS_COMPONENTS
   roscpp std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs diagnostic_msgs
   actionlib actionlib_msgs move_base_msgs message_filters tf2_ros tf2_geometry_msgs rosbag cv_bridge
   dynamic_reconfigure std_srvs stereo_msgs image_transport diagnostic_updater)
-find_package(catkin REQUIRED COMPONENTS message_generation ${SIL_ROS_COMPONENTS})
+find_package(catkin REQUIRED COMPONENTS ${SIL_ROS_COMPONENTS})
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
@@ -24,11 +24,23 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Bullet REQUIRED)
 find_package(urdfdom REQUIRED)
 
-# --- ROS interfaces: messages, actions, dynamic_reconfigure (all before catkin_package) ---------
-add_message_files(DIRECTORY msg FILES Person.msg PersonArray.msg LineState.msg LineServers.msg
-                  ServersFree.msg)
-add_action_files(DIRECTORY action FILES StandInLine.action BuyCoffee.action)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
+# --- ROS interfaces: messages and actions, dynamic_reconfigure (all before catkin_package) -----
+# The messages and actions are a package of their own, stand_in_line_msgs/ (REP-144), which a
+# consumer can take alone. A catkin workspace that holds it as a package configures it first
+# (package.xml depends on it; its targets exist then); otherwise, or unless
+# SIL_USE_INSTALLED_MSGS says it is installed, it is built here, into the same devel space.
+option(SIL_USE_INSTALLED_MSGS "Use an installed stand_in_line_msgs instead of ./stand_in_line_msgs" OFF)
+if(NOT TARGET stand_in_line_msgs_generate_messages AND NOT SIL_USE_INSTALLED_MSGS)
+  # A subproject on purpose (catkin_lint's "subproject"): built as a workspace would build it, in
+  # its own directory scope with its own project().
+  #catkin_lint: ignore subproject
+  add_subdirectory(stand_in_line_msgs)
+  # roslib (rostopic echo, rosbag) looks packages up by ROS_PACKAGE_PATH, which does not look
+  # inside this package's folder: devel/setup.bash adds stand_in_line_msgs/ to it.
+  set(SIL_MSGS_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/stand_in_line_msgs)
+  catkin_add_env_hooks(50.stand_in_line_msgs SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
+endif()
+find_package(stand_in_line_msgs REQUIRED)
 generate_dynamic_reconfigure_options(cfg/StereoVision.cfg cfg/Navigation.cfg cfg/BaseControl.cfg
   cfg/LineModel.cfg)
 
@@ -36,7 +48,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES stand_in_line_core stand_in_line_sim stand_in_line_speech stand_in_line_ros
     stand_in_line_sim_ros
-  CATKIN_DEPENDS message_runtime ${SIL_ROS_COMPONENTS}
+  CATKIN_DEPENDS stand_in_line_msgs ${SIL_ROS_COMPONENTS}
 )
 
 # catkin_lint (a ctest below): the scripts in scripts/ are developer tools, not installed; the
@@ -105,13 +117,13 @@ file(GLOB SIL_ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
 add_library(stand_in_line_ros ${SIL_ROS_SOURCES})
 target_include_directories(stand_in_line_ros PUBLIC include)
 target_include_directories(stand_in_line_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
-  ${urdfdom_INCLUDE_DIRS})
+  ${stand_in_line_msgs_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 # urdfdom: pan_tilt reads its joint limits from robot_description.
 target_link_libraries(stand_in_line_ros PUBLIC
   stand_in_line_core stand_in_line_speech ${catkin_LIBRARIES} urdfdom::urdfdom_model)
 target_compile_options(stand_in_line_ros PRIVATE ${SIL_WARNINGS})
 # Generated message, action and dynamic_reconfigure headers come first.
-add_dependencies(stand_in_line_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg
+add_dependencies(stand_in_line_ros ${PROJECT_NAME}_gencfg ${stand_in_line_msgs_EXPORTED_TARGETS}
   ${catkin_EXPORTED_TARGETS})
 # The simulator's node (src/sim_ros): the ROS layer over the simulator.
 file(GLOB SIL_SIM_ROS_SOURCES CONFIGURE_DEPENDS src/sim_ros/*.cpp)
@@ -249,10 +261,14 @@ if(CATKIN_ENABLE_TESTING)
   add_test(NAME ros_loopback
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/ros_loopback.sh
       ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  # The messages' package builds alone, as a consumer takes it.
+  add_test(NAME msgs_standalone
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/msgs_standalone.sh ${CMAKE_CURRENT_SOURCE_DIR})
   # catkin_lint: package.xml and this file agree (no errors, no warnings).
   find_program(CATKIN_LINT catkin_lint)
   if(CATKIN_LINT)
-    add_test(NAME catkin_lint COMMAND ${CATKIN_LINT} -W1 --strict ${CMAKE_CURRENT_SOURCE_DIR})
+    add_test(NAME catkin_lint COMMAND ${CATKIN_LINT} -W1 --strict ${CMAKE_CURRENT_SOURCE_DIR}
+    ${CMAKE_CURRENT_SOURCE_DIR}/stand_in_line_msgs)
   endif()
   # The core and the simulator must not include ROS headers (doc/ARCHITECTURE.md).
   add_test(NAME no_ros_in_core

@@ -21,9 +21,10 @@
   <depend>bullet</depend>
   <depend>urdfdom</depend>
 
-  <!-- The ROS 1 layer (nodes, messages, actions, dynamic_reconfigure) and real speech. -->
-  <build_depend>message_generation</build_depend>
-  <exec_depend>message_runtime</exec_depend>
+  <!-- The ROS 1 layer (nodes, dynamic_reconfigure) and real speech. The messages and actions are
+       stand_in_line_msgs (in ./stand_in_line_msgs, REP-144), built with this package unless a
+       workspace has it already (CMakeLists.txt). -->
+  <depend>stand_in_line_msgs</depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>

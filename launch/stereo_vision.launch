@@ -22,7 +22,7 @@
        doc="perception options (config/perception.yaml's keys; config/perception_street.yaml for 5-15 m)"/>
   <arg name="base_frame" default="base_link"
        doc="the frame the people are published in (level, on the floor: REP-103's base_link)"/>
-  <arg name="people" default="/people" doc="the topic of the people (stand_in_line/PersonArray)"/>
+  <arg name="people" default="/people" doc="the topic of the people (stand_in_line_msgs/PersonArray)"/>
   <arg name="respawn" default="true" doc="restart the node when it dies"/>
 
   <node pkg="stand_in_line" type="stereo_vision" name="stereo_vision" output="screen"

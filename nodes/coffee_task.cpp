@@ -4,6 +4,7 @@
 #include "stand_in_line/ros/node.h"
 
 int main(int argc, char** argv) {
-  return stand_in_line_ros::RunNode<stand_in_line_ros::ErrandNode<stand_in_line::BuyCoffeeAction>>(
-      argc, argv, "coffee_task");
+  return stand_in_line_ros::RunNode<
+      stand_in_line_ros::ErrandNode<stand_in_line_msgs::BuyCoffeeAction>>(argc, argv,
+                                                                          "coffee_task");
 }

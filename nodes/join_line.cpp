@@ -6,7 +6,7 @@
 //   rosrun stand_in_line join_line _site:=data/scenarios/feeds.yaml [_line:=queue]
 //   roslaunch stand_in_line line_run.launch scenario:=...    # the sim, the modules and this
 //
-// Sends a stand_in_line/StandInLine goal (ros/errand_node.h LineGoalOf) to the action
+// Sends a stand_in_line_msgs/StandInLine goal (ros/errand_node.h LineGoalOf) to the action
 // `stand_in_line` and prints each feedback with the ROS (sim) time, then the result and, last,
 // the line "join_line: result: served" (or "... not served"). Exit status: 0 when the action
 // succeeded, 1 otherwise (failed, rejected, no server, shut down, or a bad parameter).
@@ -25,15 +25,15 @@
 #include <actionlib/client/simple_action_client.h>
 #include <ros/ros.h>
 
-#include "stand_in_line/StandInLineAction.h"
 #include "stand_in_line/robot/site.h"
 #include "stand_in_line/ros/errand_node.h"
 #include "stand_in_line/ros/goal_sender.h"
 #include "stand_in_line/ros/node.h"
+#include "stand_in_line_msgs/StandInLineAction.h"
 
 namespace {
 
-using Client = actionlib::SimpleActionClient<stand_in_line::StandInLineAction>;
+using Client = actionlib::SimpleActionClient<stand_in_line_msgs::StandInLineAction>;
 
 int Run() {
   ros::NodeHandle nh;
@@ -56,7 +56,7 @@ int Run() {
                                        " (lines: " + names + ")");
     }
   }
-  const stand_in_line::StandInLineGoal goal = stand_in_line_ros::LineGoalOf(site, line, frame);
+  const stand_in_line_msgs::StandInLineGoal goal = stand_in_line_ros::LineGoalOf(site, line, frame);
 
   Client client(nh, "stand_in_line", true);
   if (!stand_in_line_ros::WaitForActionServer(client, wait, "join_line", "stand_in_line")) return 1;
@@ -68,7 +68,7 @@ int Run() {
                   : (", served at " + std::to_string(goal.servers.size()) + " servers").c_str());
   std::fflush(stdout);
   client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                  [](const stand_in_line::StandInLineFeedbackConstPtr& f) {
+                  [](const stand_in_line_msgs::StandInLineFeedbackConstPtr& f) {
                     std::printf("[%8.1f s] %s, %d ahead\n", ros::Time::now().toSec(),
                                 f->state.c_str(), f->place_in_line);
                     std::fflush(stdout);

@@ -4,7 +4,7 @@
 //   rosrun stand_in_line order_coffee _scenario:=data/scenarios/coffee.yaml   # asks for a place
 //   rosrun stand_in_line order_coffee _scenario:=... _auto:=true              # sends at once
 //
-// Sends a stand_in_line/BuyCoffee goal to the action `buy_coffee` (the coffee_task node) and
+// Sends a stand_in_line_msgs/BuyCoffee goal to the action `buy_coffee` (the coffee_task node) and
 // prints each feedback step with the ROS (sim) time, then the result and, last, the line
 // "order_coffee: result: delivered" (or "... not delivered"). Exit status: 0 when the cup was
 // delivered, 1 otherwise (failed, rejected, no server, shut down, or a bad parameter).
@@ -25,15 +25,15 @@
 #include <actionlib/client/simple_action_client.h>
 #include <ros/ros.h>
 
-#include "stand_in_line/BuyCoffeeAction.h"
 #include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/ros/goal_sender.h"
 #include "stand_in_line/ros/node.h"
 #include "stand_in_line/sim/scenario.h"
+#include "stand_in_line_msgs/BuyCoffeeAction.h"
 
 namespace {
 
-using Client = actionlib::SimpleActionClient<stand_in_line::BuyCoffeeAction>;
+using Client = actionlib::SimpleActionClient<stand_in_line_msgs::BuyCoffeeAction>;
 
 // Asks for "x y [yaw]"; Enter keeps `place`. False on end of input.
 bool AskPlace(stand_in_line::Pose2* place) {
@@ -78,7 +78,7 @@ int Run() {
   if (!automatic && !AskPlace(&place)) return 1;
   Client client(nh, "buy_coffee", true);
   if (!stand_in_line_ros::WaitForActionServer(client, wait, "order_coffee", "buy_coffee")) return 1;
-  stand_in_line::BuyCoffeeGoal goal;
+  stand_in_line_msgs::BuyCoffeeGoal goal;
   goal.deliver_to.header.frame_id = frame;
   goal.deliver_to.header.stamp = ros::Time::now();
   goal.deliver_to.pose = stand_in_line_ros::ToRos(place);
@@ -88,7 +88,7 @@ int Run() {
               order.empty() ? "coffee" : order.c_str(), place.x, place.y);
   std::fflush(stdout);
   client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                  [](const stand_in_line::BuyCoffeeFeedbackConstPtr& f) {
+                  [](const stand_in_line_msgs::BuyCoffeeFeedbackConstPtr& f) {
                     std::printf("[%8.1f s] step %d %s: %s\n", ros::Time::now().toSec(), f->step,
                                 f->state.c_str(), f->detail.c_str());
                     std::fflush(stdout);

@@ -5,5 +5,6 @@
 
 int main(int argc, char** argv) {
   return stand_in_line_ros::RunNode<
-      stand_in_line_ros::ErrandNode<stand_in_line::StandInLineAction>>(argc, argv, "stand_in_line");
+      stand_in_line_ros::ErrandNode<stand_in_line_msgs::StandInLineAction>>(argc, argv,
+                                                                            "stand_in_line");
 }

@@ -13,6 +13,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 # installed (--no-install-recommends): what users type is named here. tf2_tools' echo.py imports
 # numpy, which Debian's tf2-tools does not depend on.
 declare -A APT=(
+  [stand_in_line_msgs]=""  # ./stand_in_line_msgs, built with the package
   [catkin]="catkin python3-catkin-pkg"
   [eigen]="libeigen3-dev"
   [libopencv-dev]="libopencv-dev"
@@ -68,8 +69,9 @@ declare -A APT=(
 # The toolchain itself, which package.xml does not name.
 TOOLCHAIN="cmake make g++ pkg-config"
 
+# Both packages' manifests: the package's and its messages' (built with it).
 keys=$(sed -n 's/.*<\(buildtool_depend\|depend\|build_depend\|exec_depend\|test_depend\)>\([^<]*\)<.*/\2/p' \
-  "${SIL_ROOT}/package.xml" | sort -u)
+  "${SIL_ROOT}/package.xml" "${SIL_ROOT}/stand_in_line_msgs/package.xml" | sort -u)
 missing_map=()
 packages="${TOOLCHAIN}"
 for key in ${keys}; do

@@ -13,10 +13,10 @@
 #include <tf2/utils.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include "stand_in_line/LineState.h"
 #include "stand_in_line/robot/robot_loop.h"
 #include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/social/line_model.h"
+#include "stand_in_line_msgs/LineState.h"
 
 namespace stand_in_line_ros {
 
@@ -42,7 +42,7 @@ BehaviorIo::BehaviorIo(ros::NodeHandle nh, NodeParams* params, BehaviorIoOptions
   cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
   pan_tilt_pub_ = nh.advertise<sensor_msgs::JointState>("pan_tilt/command", 5);
   say_pub_ = nh.advertise<std_msgs::String>("speech/say", 5);
-  line_pub_ = nh.advertise<stand_in_line::LineState>("line_state", 5);
+  line_pub_ = nh.advertise<stand_in_line_msgs::LineState>("line_state", 5);
   markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("line_markers", 5);
   hold_pub_ = nh.advertise<std_msgs::Bool>("navigation/hold_localization", 1, true);
   enable_pub_ = nh.advertise<std_msgs::Bool>("stereo/enable", 1, true);
@@ -55,7 +55,7 @@ BehaviorIo::BehaviorIo(ros::NodeHandle nh, NodeParams* params, BehaviorIoOptions
   }
 }
 
-void BehaviorIo::OnPeople(const stand_in_line::PersonArray::ConstPtr& msg) { people_ = *msg; }
+void BehaviorIo::OnPeople(const stand_in_line_msgs::PersonArray::ConstPtr& msg) { people_ = *msg; }
 
 void BehaviorIo::OnAnswer(const std_msgs::String& msg) {
   std::string a = msg.data;
@@ -83,13 +83,13 @@ void BehaviorIo::OnCupImage(const sensor_msgs::Image::ConstPtr& msg) {
   }
 }
 
-void BehaviorIo::OnServersFree(const stand_in_line::ServersFree::ConstPtr& msg) {
-  stand_in_line::ServersFree m = *msg;
+void BehaviorIo::OnServersFree(const stand_in_line_msgs::ServersFree::ConstPtr& msg) {
+  stand_in_line_msgs::ServersFree m = *msg;
   if (!m.header.frame_id.empty() && m.header.frame_id != map_frame_) {
     try {
       const Pose2 f = FromRos(tf_buffer_.lookupTransform(map_frame_, m.header.frame_id,
                                                          ros::Time(0), ros::Duration(0.2)));
-      for (stand_in_line::LineServers& line : m.lines) {
+      for (stand_in_line_msgs::LineServers& line : m.lines) {
         const Eigen::Vector2d post =
             stand_in_line::TransformPoint(f, Eigen::Vector2d(line.service.x, line.service.y));
         line.service.x = post.x();
@@ -148,7 +148,7 @@ bool BehaviorIo::Sense(const ros::Time& now, stand_in_line::behavior::StandInLin
   in->people.clear();
   in->fresh_detection = false;
   if (people_) {
-    const stand_in_line::PersonArray msg = std::move(*people_);
+    const stand_in_line_msgs::PersonArray msg = std::move(*people_);
     people_.reset();
     try {
       // The detection's frame at the time the images were taken.
@@ -229,8 +229,8 @@ void BehaviorIo::PublishLine(const std::vector<DetectedPerson>& people,
   query.service = service.point;
   query.direction = service.direction;
   const stand_in_line::social::LineResult result = model.Find(people, query);
-  stand_in_line::LineState line = ToRos(people, query, result, header, robot_place, state,
-                                        stand_in_line::perception::PersonErrorModel{});
+  stand_in_line_msgs::LineState line = ToRos(people, query, result, header, robot_place, state,
+                                             stand_in_line::perception::PersonErrorModel{});
   line.robot_server = server.value_or(-1);
   line_pub_.publish(line);
 

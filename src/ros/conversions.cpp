@@ -17,9 +17,9 @@ namespace stand_in_line_ros {
 namespace enc = sensor_msgs::image_encodings;
 using stand_in_line::perception::DetectedPerson;
 
-stand_in_line::Person ToRos(const DetectedPerson& person,
-                            const stand_in_line::perception::PersonErrorModel& model) {
-  stand_in_line::Person msg;
+stand_in_line_msgs::Person ToRos(const DetectedPerson& person,
+                                 const stand_in_line::perception::PersonErrorModel& model) {
+  stand_in_line_msgs::Person msg;
   msg.position.x = person.x;
   msg.position.y = person.y;
   msg.position.z = 0.0;
@@ -34,24 +34,35 @@ stand_in_line::Person ToRos(const DetectedPerson& person,
   msg.confidence = stand_in_line::perception::DetectionConfidence(person, model);
   const auto cov = stand_in_line::perception::DetectionCovariance(person, model);
   std::copy(cov.begin(), cov.end(), msg.covariance.begin());
+  msg.pose.pose.position = msg.position;
+  msg.pose.pose.orientation = YawToRos(person.facing);
+  if (std::any_of(cov.begin(), cov.end(), [](double c) { return c != 0.0; })) {
+    // (x, y, yaw) sit at rows and columns 0, 1 and 5 of (x, y, z, roll, pitch, yaw).
+    constexpr int kIndex[3] = {0, 1, 5};
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) msg.pose.covariance[6 * kIndex[r] + kIndex[c]] = cov[3 * r + c];
+    }
+    constexpr double kUnmeasured = 99999.0;  // spencer_tracking_msgs' variance of an unused axis
+    for (const int axis : {2, 3, 4}) msg.pose.covariance[6 * axis + axis] = kUnmeasured;
+  }
   return msg;
 }
 
-stand_in_line::PersonArray ToRos(const std::vector<DetectedPerson>& people,
-                                 const std_msgs::Header& header,
-                                 const stand_in_line::perception::PersonErrorModel& model) {
-  stand_in_line::PersonArray msg;
+stand_in_line_msgs::PersonArray ToRos(const std::vector<DetectedPerson>& people,
+                                      const std_msgs::Header& header,
+                                      const stand_in_line::perception::PersonErrorModel& model) {
+  stand_in_line_msgs::PersonArray msg;
   msg.header = header;
   msg.people.reserve(people.size());
   for (const auto& p : people) msg.people.push_back(ToRos(p, model));
   return msg;
 }
 
-geometry_msgs::PoseArray PosesToRos(const stand_in_line::PersonArray& people) {
+geometry_msgs::PoseArray PosesToRos(const stand_in_line_msgs::PersonArray& people) {
   geometry_msgs::PoseArray poses;
   poses.header = people.header;
   poses.poses.reserve(people.people.size());
-  for (const stand_in_line::Person& p : people.people) {
+  for (const stand_in_line_msgs::Person& p : people.people) {
     geometry_msgs::Pose pose;
     pose.position.x = p.position.x;
     pose.position.y = p.position.y;
@@ -62,7 +73,7 @@ geometry_msgs::PoseArray PosesToRos(const stand_in_line::PersonArray& people) {
   return poses;
 }
 
-DetectedPerson FromRos(const stand_in_line::Person& person) {
+DetectedPerson FromRos(const stand_in_line_msgs::Person& person) {
   DetectedPerson p;
   p.x = person.position.x;
   p.y = person.position.y;
@@ -76,20 +87,20 @@ DetectedPerson FromRos(const stand_in_line::Person& person) {
   return p;
 }
 
-std::vector<DetectedPerson> FromRos(const stand_in_line::PersonArray& people) {
+std::vector<DetectedPerson> FromRos(const stand_in_line_msgs::PersonArray& people) {
   std::vector<DetectedPerson> out;
   out.reserve(people.people.size());
   for (const auto& p : people.people) out.push_back(FromRos(p));
   return out;
 }
 
-stand_in_line::LineState ToRos(const std::vector<DetectedPerson>& people,
-                               const stand_in_line::social::LineQuery& query,
-                               const stand_in_line::social::LineResult& result,
-                               const std_msgs::Header& header, int robot_place,
-                               const std::string& robot_state,
-                               const stand_in_line::perception::PersonErrorModel& model) {
-  stand_in_line::LineState msg;
+stand_in_line_msgs::LineState ToRos(const std::vector<DetectedPerson>& people,
+                                    const stand_in_line::social::LineQuery& query,
+                                    const stand_in_line::social::LineResult& result,
+                                    const std_msgs::Header& header, int robot_place,
+                                    const std::string& robot_state,
+                                    const stand_in_line::perception::PersonErrorModel& model) {
+  stand_in_line_msgs::LineState msg;
   msg.header = header;
   msg.service.x = query.service.x();
   msg.service.y = query.service.y();
@@ -111,13 +122,13 @@ stand_in_line::LineState ToRos(const std::vector<DetectedPerson>& people,
   return msg;
 }
 
-std::vector<bool> ServersFreeFor(const stand_in_line::ServersFree& msg,
+std::vector<bool> ServersFreeFor(const stand_in_line_msgs::ServersFree& msg,
                                  const stand_in_line::behavior::ServicePoint& service,
                                  double tolerance_m) {
   std::vector<bool> result(service.servers.size(), false);
-  const stand_in_line::LineServers* line = nullptr;
+  const stand_in_line_msgs::LineServers* line = nullptr;
   double best = tolerance_m;
-  for (const stand_in_line::LineServers& l : msg.lines) {
+  for (const stand_in_line_msgs::LineServers& l : msg.lines) {
     const double d = std::hypot(l.service.x - service.point.x(), l.service.y - service.point.y());
     if (d <= best) {
       best = d;

@@ -19,14 +19,14 @@ bool Finite(const Pose2& p) {
 
 }  // namespace
 
-stand_in_line::StandInLineGoal LineGoalOf(const stand_in_line::robot::Site& site, int line,
-                                          const std::string& frame) {
+stand_in_line_msgs::StandInLineGoal LineGoalOf(const stand_in_line::robot::Site& site, int line,
+                                               const std::string& frame) {
   const std::vector<int> lines = site.Lines();
   if (std::find(lines.begin(), lines.end(), line) == lines.end()) {
     throw std::out_of_range("service point " + std::to_string(line) + " is not a line");
   }
   const stand_in_line::robot::SitePoint& sp = site.service_points[line];
-  stand_in_line::StandInLineGoal goal;
+  stand_in_line_msgs::StandInLineGoal goal;
   goal.service.header.frame_id = frame;
   goal.service.point.x = sp.pose.x;
   goal.service.point.y = sp.pose.y;
@@ -59,7 +59,7 @@ BehaviorIoOptions IoOptionsOf(const stand_in_line::robot::RobotConfig& config, b
   return o;
 }
 
-void ErrandAction<stand_in_line::StandInLineAction>::Check(const Goal& g) {
+void ErrandAction<stand_in_line_msgs::StandInLineAction>::Check(const Goal& g) {
   if (!std::isfinite(g.service.point.x) || !std::isfinite(g.service.point.y) ||
       !std::isfinite(g.line_direction)) {
     throw std::invalid_argument("service point and line_direction must be finite");
@@ -69,7 +69,7 @@ void ErrandAction<stand_in_line::StandInLineAction>::Check(const Goal& g) {
   }
 }
 
-ErrandGoal ErrandAction<stand_in_line::StandInLineAction>::Read(
+ErrandGoal ErrandAction<stand_in_line_msgs::StandInLineAction>::Read(
     const Goal& g, const Pose2& frame, const Pose2& robot,
     const stand_in_line::robot::Site* /*site*/) {
   stand_in_line::behavior::ServicePoint sp;
@@ -90,15 +90,15 @@ ErrandGoal ErrandAction<stand_in_line::StandInLineAction>::Read(
   return out;
 }
 
-stand_in_line::StandInLineFeedback ErrandAction<stand_in_line::StandInLineAction>::FeedbackOf(
-    const ErrandDecision& d) {
-  stand_in_line::StandInLineFeedback f;
+stand_in_line_msgs::StandInLineFeedback
+ErrandAction<stand_in_line_msgs::StandInLineAction>::FeedbackOf(const ErrandDecision& d) {
+  stand_in_line_msgs::StandInLineFeedback f;
   f.state = d.state;
   f.place_in_line = d.place;
   return f;
 }
 
-void ErrandAction<stand_in_line::BuyCoffeeAction>::Check(const Goal& g) {
+void ErrandAction<stand_in_line_msgs::BuyCoffeeAction>::Check(const Goal& g) {
   const geometry_msgs::Quaternion& q = g.deliver_to.pose.orientation;
   const double q2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
   if (!Finite(FromRos(g.deliver_to.pose)) || !std::isfinite(q2) || std::abs(q2 - 1.0) > 1e-3) {
@@ -106,7 +106,7 @@ void ErrandAction<stand_in_line::BuyCoffeeAction>::Check(const Goal& g) {
   }
 }
 
-ErrandGoal ErrandAction<stand_in_line::BuyCoffeeAction>::Read(
+ErrandGoal ErrandAction<stand_in_line_msgs::BuyCoffeeAction>::Read(
     const Goal& g, const Pose2& frame, const Pose2& robot, const stand_in_line::robot::Site* site) {
   const Pose2 p = FromRos(g.deliver_to.pose);
   ErrandGoal out;
@@ -121,9 +121,9 @@ ErrandGoal ErrandAction<stand_in_line::BuyCoffeeAction>::Read(
   return out;
 }
 
-stand_in_line::BuyCoffeeFeedback ErrandAction<stand_in_line::BuyCoffeeAction>::FeedbackOf(
+stand_in_line_msgs::BuyCoffeeFeedback ErrandAction<stand_in_line_msgs::BuyCoffeeAction>::FeedbackOf(
     const ErrandDecision& d) {
-  stand_in_line::BuyCoffeeFeedback f;
+  stand_in_line_msgs::BuyCoffeeFeedback f;
   f.step = static_cast<uint8_t>(d.table_step);
   f.state = d.state;
   f.detail = d.why;

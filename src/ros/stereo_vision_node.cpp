@@ -158,7 +158,7 @@ StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_n
   HeadLimitsFromUrdf();
   detector_ = std::make_unique<PeopleDetector>(options_, MonotonicSeconds);
 
-  people_pub_ = nh_.advertise<stand_in_line::PersonArray>("people", 5);
+  people_pub_ = nh_.advertise<stand_in_line_msgs::PersonArray>("people", 5);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("people_markers", 5);
   poses_pub_ = nh_.advertise<geometry_msgs::PoseArray>("people_poses", 5);
   diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
@@ -428,8 +428,8 @@ void StereoVisionNode::Publish(stand_in_line::perception::DetectionResult* resul
   std_msgs::Header header = stamp;
   header.frame_id = frame_id_;
   // The error model's bearings are the camera's: convert first, then move into frame_id_.
-  stand_in_line::PersonArray people = ToRos(result->people, header, model);
-  for (stand_in_line::Person& p : people.people) {
+  stand_in_line_msgs::PersonArray people = ToRos(result->people, header, model);
+  for (stand_in_line_msgs::Person& p : people.people) {
     p.position.x += camera_x;
     p.position.y += camera_y;
     p.head.x += camera_x;

@@ -79,13 +79,13 @@ visualization_msgs::MarkerArray SimPeopleMarkers(const Simulation& sim, const ro
   return array;
 }
 
-stand_in_line::ServersFree SimServersFree(const Simulation& sim, const ros::Time& stamp) {
-  stand_in_line::ServersFree msg;
+stand_in_line_msgs::ServersFree SimServersFree(const Simulation& sim, const ros::Time& stamp) {
+  stand_in_line_msgs::ServersFree msg;
   msg.header = Header(stamp, "map");
   const auto& points = sim.scenario().service_points;
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
     if (points[i].feeds.empty()) continue;
-    stand_in_line::LineServers line;
+    stand_in_line_msgs::LineServers line;
     line.service = ToPoint(points[i].pose.x, points[i].pose.y, 0.0);
     for (const int server : sim.scenario().Servers(i)) {
       line.servers.push_back(ToPose2D(points[server].pose));
@@ -165,7 +165,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   answer_pub_ = nh.advertise<std_msgs::String>("speech/answer", 10);
   cup_pub_ = nh.advertise<std_msgs::Bool>("sim/cup_in_holder", 1, true);
   people_pub_ = nh.advertise<visualization_msgs::MarkerArray>("sim/people", 2);
-  servers_pub_ = nh.advertise<stand_in_line::ServersFree>("servers_free", 2, true);
+  servers_pub_ = nh.advertise<stand_in_line_msgs::ServersFree>("servers_free", 2, true);
   std_msgs::Bool cup;
   cup.data = false;
   cup_pub_.publish(cup);
@@ -245,7 +245,7 @@ void SimNode::OnSay(const std_msgs::String& text) {
 
 void SimNode::OnEnable(const std_msgs::Bool& enable) { stereo_enabled_ = enable.data; }
 
-void SimNode::OnLineState(const stand_in_line::LineState& state) {
+void SimNode::OnLineState(const stand_in_line_msgs::LineState& state) {
   std::lock_guard<std::mutex> lock(mutex_);
   const int place = std::max(-1, static_cast<int>(state.robot_place));
   inbox_.line_server = std::max(-1, static_cast<int>(state.robot_server));
@@ -381,7 +381,7 @@ void SimNode::PublishStep() {
     if (people_pub_.getNumSubscribers() > 0) people_pub_.publish(SimPeopleMarkers(*sim_, stamp));
     servers_published_.reset();  // and again with the people (latched, but a heartbeat)
   }
-  stand_in_line::ServersFree servers = SimServersFree(*sim_, stamp);
+  stand_in_line_msgs::ServersFree servers = SimServersFree(*sim_, stamp);
   if (!servers.lines.empty() &&
       (!servers_published_ || servers_published_->lines != servers.lines)) {
     servers_pub_.publish(servers);

@@ -29,10 +29,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "rostest_util.h"
-#include "stand_in_line/PersonArray.h"
 #include "stand_in_line/perception/camera.h"
 #include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/ros/node.h"
+#include "stand_in_line_msgs/PersonArray.h"
 
 namespace stand_in_line_ros {
 namespace {
@@ -102,9 +102,9 @@ class StereoVisionInputs : public ::testing::Test {
     left_info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("vision/left/camera_info", 2);
     right_info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("vision/right/camera_info", 2);
     joints_pub_ = nh_.advertise<sensor_msgs::JointState>("vision/joint_states", 10);
-    people_sub_ = nh_.subscribe<stand_in_line::PersonArray>(
+    people_sub_ = nh_.subscribe<stand_in_line_msgs::PersonArray>(
         "vision/people", 10,
-        [this](const stand_in_line::PersonArrayConstPtr& p) { people_.push_back(*p); });
+        [this](const stand_in_line_msgs::PersonArrayConstPtr& p) { people_.push_back(*p); });
     std_msgs::Header h;
     h.frame_id = "camera_left";
     left_ = ToRos(cv::imread(kSample + "/left.png", cv::IMREAD_GRAYSCALE), h);
@@ -156,7 +156,7 @@ class StereoVisionInputs : public ::testing::Test {
   ros::Subscriber people_sub_;
   sensor_msgs::Image left_, right_;
   sensor_msgs::CameraInfo left_info_, right_info_;
-  std::vector<stand_in_line::PersonArray> people_;
+  std::vector<stand_in_line_msgs::PersonArray> people_;
   int pairs_ = 0;
 };
 

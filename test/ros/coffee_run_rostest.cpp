@@ -20,13 +20,13 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "rostest_util.h"
-#include "stand_in_line/BuyCoffeeAction.h"
 #include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/sim/scenario.h"
+#include "stand_in_line_msgs/BuyCoffeeAction.h"
 
 namespace {
 
-using Client = actionlib::SimpleActionClient<stand_in_line::BuyCoffeeAction>;
+using Client = actionlib::SimpleActionClient<stand_in_line_msgs::BuyCoffeeAction>;
 
 TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
   ros::NodeHandle nh;
@@ -44,7 +44,7 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
   ASSERT_TRUE(client.waitForServer(ros::Duration(60.0)));
 
   // A bad goal first: rejected with a reason, and the errand below still runs.
-  stand_in_line::BuyCoffeeGoal bad;
+  stand_in_line_msgs::BuyCoffeeGoal bad;
   bad.deliver_to.header.frame_id = "map";
   bad.deliver_to.pose.position.x = std::nan("");
   bad.deliver_to.pose.orientation.w = 1.0;
@@ -55,7 +55,7 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
   EXPECT_NE(client.getResult()->reason.find("finite"), std::string::npos)
       << client.getResult()->reason;
 
-  stand_in_line::BuyCoffeeGoal goal;
+  stand_in_line_msgs::BuyCoffeeGoal goal;
   goal.deliver_to.header.frame_id = "map";
   goal.deliver_to.pose = stand_in_line_ros::ToRos(place);
   std::set<int> steps;
@@ -70,7 +70,7 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
         (b->data ? stereo_on_in : stereo_off_in).insert(state);
       });
   client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                  [&](const stand_in_line::BuyCoffeeFeedbackConstPtr& f) {
+                  [&](const stand_in_line_msgs::BuyCoffeeFeedbackConstPtr& f) {
                     const std::lock_guard<std::mutex> lock(mutex);
                     state = f->state.substr(0, f->state.find('/'));  // "stand_in_line/..."
                     steps.insert(f->step);

@@ -56,6 +56,31 @@ TEST(PersonConversion, RoundTripKeepsTheDetectorsFields) {
   EXPECT_DOUBLE_EQ(back.head_y, p.head_y);
 }
 
+TEST(PersonConversion, ThePoseWithCovarianceCarriesPositionFacingAndThePlanarCovariance) {
+  const DetectedPerson p = SomePerson();
+  const stand_in_line_msgs::Person msg = ToRos(p, Model());
+  EXPECT_DOUBLE_EQ(msg.pose.pose.position.x, p.x);
+  EXPECT_DOUBLE_EQ(msg.pose.pose.position.y, p.y);
+  EXPECT_DOUBLE_EQ(msg.pose.pose.position.z, 0.0);
+  EXPECT_NEAR(FromRos(msg.pose.pose).yaw, p.facing, 1e-9);
+  // (x, y, facing) at rows/columns 0, 1, 5 of the 6x6, the same numbers as the 3x3.
+  const int index[3] = {0, 1, 5};
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_DOUBLE_EQ(msg.pose.covariance[6 * index[r] + index[c]], msg.covariance[3 * r + c])
+          << r << ", " << c;
+    }
+  }
+  EXPECT_GT(msg.covariance[0], 0.0);  // the error model gives one
+  for (const int axis : {2, 3, 4}) EXPECT_EQ(msg.pose.covariance[6 * axis + axis], 99999.0);
+  // Unknown (an error model of zeros, as a consumer without one sends): all zeros in both.
+  PersonErrorModel none;
+  none.disparity_sigma_px = none.min_position_sigma_m = none.facing_sigma_rad = 0.0;
+  const stand_in_line_msgs::Person unknown = ToRos(p, none);
+  for (const double c : unknown.covariance) EXPECT_EQ(c, 0.0);
+  for (const double c : unknown.pose.covariance) EXPECT_EQ(c, 0.0);
+}
+
 TEST(PersonConversion, ArrayKeepsHeaderAndOrder) {
   std_msgs::Header h;
   h.frame_id = "base_link";
@@ -109,9 +134,9 @@ TEST(LineStateConversion, PeopleInLineOrderFromTheHead) {
   EXPECT_THROW(ToRos(people, query, result, h, -1, "look", Model()), std::out_of_range);
 }
 
-stand_in_line::LineServers Line(double x, double y, std::vector<std::array<double, 2>> servers,
-                                std::vector<bool> free) {
-  stand_in_line::LineServers l;
+stand_in_line_msgs::LineServers Line(double x, double y, std::vector<std::array<double, 2>> servers,
+                                     std::vector<bool> free) {
+  stand_in_line_msgs::LineServers l;
   l.service.x = x;
   l.service.y = y;
   for (const auto& s : servers) {
@@ -125,7 +150,7 @@ stand_in_line::LineServers Line(double x, double y, std::vector<std::array<doubl
 }
 
 TEST(ServersFreeConversion, EachServerOfTheNearestLineByItsNearestPose) {
-  stand_in_line::ServersFree msg;
+  stand_in_line_msgs::ServersFree msg;
   // Two lines; the robot's is at (10, 0), its tills listed in the other order than the goal's.
   msg.lines.push_back(Line(0.0, 0.0, {{1.0, 1.0}}, {true}));
   msg.lines.push_back(Line(10.2, 0.1, {{12.0, -1.0}, {12.0, 1.0}}, {false, true}));
@@ -138,7 +163,7 @@ TEST(ServersFreeConversion, EachServerOfTheNearestLineByItsNearestPose) {
 }
 
 TEST(ServersFreeConversion, WhatTheMessageDoesNotShowIsNotFree) {
-  stand_in_line::ServersFree msg;
+  stand_in_line_msgs::ServersFree msg;
   msg.lines.push_back(Line(10.0, 0.0, {{12.0, 1.0}}, {true}));
   stand_in_line::behavior::ServicePoint sp;
   sp.point = Eigen::Vector2d(10.0, 0.0);
@@ -363,11 +388,11 @@ TEST(DisparityConversion, ValidPixelsKeptAndTheCalibrationFromInfoAndT) {
 }
 
 TEST(PersonConversion, PoseArrayKeepsOrderPlaceAndFacing) {
-  stand_in_line::PersonArray people;
+  stand_in_line_msgs::PersonArray people;
   people.header.frame_id = "base_link";
   people.header.stamp = ros::Time(12.5);
   for (const auto& [x, y, facing] : {std::tuple{2.0, 0.5, M_PI}, std::tuple{3.0, -1.0, 0.3}}) {
-    stand_in_line::Person p;
+    stand_in_line_msgs::Person p;
     p.position.x = x;
     p.position.y = y;
     p.facing = facing;

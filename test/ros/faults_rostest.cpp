@@ -22,15 +22,15 @@
 #include <ros/ros.h>
 
 #include "rostest_util.h"
-#include "stand_in_line/BuyCoffeeAction.h"
 #include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/sim/scenario.h"
+#include "stand_in_line_msgs/BuyCoffeeAction.h"
 
 extern char** environ;
 
 namespace {
 
-using Client = actionlib::SimpleActionClient<stand_in_line::BuyCoffeeAction>;
+using Client = actionlib::SimpleActionClient<stand_in_line_msgs::BuyCoffeeAction>;
 using stand_in_line_ros::testing::NodeAlive;
 
 // `rosnode kill NODE`, as a user would; true when it exited 0.
@@ -72,13 +72,13 @@ TEST(Faults, LosingAModuleStopsTheBaseTheModuleReturnsAndTheErrandEnds) {
       });
   Client client(nh, "buy_coffee", true);
   ASSERT_TRUE(client.waitForServer(ros::Duration(60.0)));
-  stand_in_line::BuyCoffeeGoal goal;
+  stand_in_line_msgs::BuyCoffeeGoal goal;
   goal.deliver_to.header.frame_id = "map";
   goal.deliver_to.pose = stand_in_line_ros::ToRos(place);
   std::mutex mutex;
   std::string state, log;
   client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                  [&](const stand_in_line::BuyCoffeeFeedbackConstPtr& f) {
+                  [&](const stand_in_line_msgs::BuyCoffeeFeedbackConstPtr& f) {
                     const std::lock_guard<std::mutex> lock(mutex);
                     state = f->state;
                     log += std::to_string(ros::Time::now().toSec()) + " " + f->state + ": " +

@@ -15,15 +15,15 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "rostest_util.h"
-#include "stand_in_line/LineState.h"
-#include "stand_in_line/ServersFree.h"
-#include "stand_in_line/StandInLineAction.h"
 #include "stand_in_line/ros/errand_node.h"
 #include "stand_in_line/sim/scenario.h"
+#include "stand_in_line_msgs/LineState.h"
+#include "stand_in_line_msgs/ServersFree.h"
+#include "stand_in_line_msgs/StandInLineAction.h"
 
 namespace {
 
-using Client = actionlib::SimpleActionClient<stand_in_line::StandInLineAction>;
+using Client = actionlib::SimpleActionClient<stand_in_line_msgs::StandInLineAction>;
 
 TEST(FeedsRunLaunch, TheHeadOfTheLineGoesToAFreeTill) {
   ros::NodeHandle nh;
@@ -40,18 +40,18 @@ TEST(FeedsRunLaunch, TheHeadOfTheLineGoesToAFreeTill) {
   const std::vector<int> servers = scenario.Servers(line);
 
   std::mutex mutex;
-  std::optional<stand_in_line::ServersFree> last_free;
+  std::optional<stand_in_line_msgs::ServersFree> last_free;
   int messages = 0;
-  ros::Subscriber free_sub = nh.subscribe<stand_in_line::ServersFree>(
-      "servers_free", 10, [&](const stand_in_line::ServersFreeConstPtr& m) {
+  ros::Subscriber free_sub = nh.subscribe<stand_in_line_msgs::ServersFree>(
+      "servers_free", 10, [&](const stand_in_line_msgs::ServersFreeConstPtr& m) {
         const std::lock_guard<std::mutex> lock(mutex);
         last_free = *m;
         ++messages;
       });
   int robot_server = -1;
   std::string log;
-  ros::Subscriber line_sub = nh.subscribe<stand_in_line::LineState>(
-      "line_state", 10, [&](const stand_in_line::LineStateConstPtr& s) {
+  ros::Subscriber line_sub = nh.subscribe<stand_in_line_msgs::LineState>(
+      "line_state", 10, [&](const stand_in_line_msgs::LineStateConstPtr& s) {
         const std::lock_guard<std::mutex> lock(mutex);
         if (s->robot_server >= 0) robot_server = s->robot_server;
       });
@@ -60,10 +60,11 @@ TEST(FeedsRunLaunch, TheHeadOfTheLineGoesToAFreeTill) {
   Client client(nh, "stand_in_line", true);
   ASSERT_TRUE(client.waitForServer(ros::Duration(60.0)));
 
-  const stand_in_line::StandInLineGoal goal = stand_in_line_ros::LineGoalOf(scenario.Site(), line);
+  const stand_in_line_msgs::StandInLineGoal goal =
+      stand_in_line_ros::LineGoalOf(scenario.Site(), line);
   ASSERT_EQ(goal.servers.size(), servers.size());
   client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                  [&](const stand_in_line::StandInLineFeedbackConstPtr& f) {
+                  [&](const stand_in_line_msgs::StandInLineFeedbackConstPtr& f) {
                     const std::lock_guard<std::mutex> lock(mutex);
                     log += std::to_string(ros::Time::now().toSec()) + " " + f->state + ", place " +
                            std::to_string(f->place_in_line) + "\n";
@@ -88,7 +89,7 @@ TEST(FeedsRunLaunch, TheHeadOfTheLineGoesToAFreeTill) {
   ASSERT_TRUE(last_free) << "no servers_free";
   EXPECT_GT(messages, 1);
   ASSERT_EQ(last_free->lines.size(), 1U);
-  const stand_in_line::LineServers& l = last_free->lines[0];
+  const stand_in_line_msgs::LineServers& l = last_free->lines[0];
   EXPECT_NEAR(l.service.x, sp.pose.x, 1e-9);
   EXPECT_NEAR(l.service.y, sp.pose.y, 1e-9);
   ASSERT_EQ(l.servers.size(), servers.size());

@@ -1,8 +1,8 @@
 // The robot is written once: the behaviour node (ros/errand_node.h) decides as the headless
 // trial's robot loop does. A trial of a shipped scenario records every cycle's behaviour input
 // and decision (robot::RobotLoop::on_decision); the same inputs, with the people carried through
-// the ROS transport (stand_in_line/PersonArray and back), are replayed into an errand built the
-// way the node builds it (its goal message read by ErrandAction<...>::Read, the configuration
+// the ROS transport (stand_in_line_msgs/PersonArray and back), are replayed into an errand built
+// the way the node builds it (its goal message read by ErrandAction<...>::Read, the configuration
 // loaded from the package root), and every decision must be the same.
 
 #include <cmath>
@@ -50,7 +50,7 @@ ErrandInput OverRos(ErrandInput in) {
   std_msgs::Header header;
   header.frame_id = "map";
   header.stamp = ros::Time(in.sensing.detection_time);
-  const stand_in_line::PersonArray msg = ToRos(in.sensing.people, header, {});
+  const stand_in_line_msgs::PersonArray msg = ToRos(in.sensing.people, header, {});
   in.sensing.people = stand_in_line::robot::PeopleInMap(FromRos(msg), Pose2{}, 1e9);
   return in;
 }
@@ -116,20 +116,20 @@ TEST(LoopAgreement, TheStandInLineNodeDecidesAsTheTrial) {
   const stand_in_line::sim::Scenario scenario =
       stand_in_line::sim::Scenario::Load(kSource + "/data/scenarios/straight_3.yaml");
   const std::vector<Cycle> cycles = RecordTrial("straight_3.yaml", 1);
-  Replay<stand_in_line::StandInLineAction>(cycles,
-                                           LineGoalOf(scenario.Site(), scenario.Lines().front()),
-                                           scenario.robot_start, nullptr, &scenario.map);
+  Replay<stand_in_line_msgs::StandInLineAction>(
+      cycles, LineGoalOf(scenario.Site(), scenario.Lines().front()), scenario.robot_start, nullptr,
+      &scenario.map);
 }
 
 TEST(LoopAgreement, TheCoffeeTaskNodeDecidesAsTheTrial) {
   const stand_in_line::sim::Scenario scenario =
       stand_in_line::sim::Scenario::Load(kSource + "/data/scenarios/coffee_short.yaml");
   const std::vector<Cycle> cycles = RecordTrial("coffee_short.yaml", 1);
-  stand_in_line::BuyCoffeeGoal goal;
+  stand_in_line_msgs::BuyCoffeeGoal goal;
   goal.deliver_to.header.frame_id = "map";
   goal.deliver_to.pose = ToRos(scenario.order_at);
   const stand_in_line::robot::Site site = scenario.Site();
-  Replay<stand_in_line::BuyCoffeeAction>(cycles, goal, scenario.robot_start, &site, &site.map);
+  Replay<stand_in_line_msgs::BuyCoffeeAction>(cycles, goal, scenario.robot_start, &site, &site.map);
 }
 
 }  // namespace

@@ -29,8 +29,8 @@
 #include <std_msgs/String.h>
 
 #include "rostest_util.h"
-#include "stand_in_line/LineState.h"
-#include "stand_in_line/ServersFree.h"
+#include "stand_in_line_msgs/LineState.h"
+#include "stand_in_line_msgs/ServersFree.h"
 
 namespace stand_in_line_ros {
 namespace {
@@ -243,10 +243,11 @@ TEST_F(SimTest, ThePersonAskedAnswers) {
 // both tills; a line_state that puts the robot in that line with people ahead of it and asks
 // for a till is refused with a warning, and the till stays as it was.
 TEST_F(SimTest, ServersFreeAndNoTillWithPeopleAhead) {
-  std::optional<stand_in_line::ServersFree> free;
-  auto free_sub = nh_.subscribe<stand_in_line::ServersFree>(
-      "/feeds/servers_free", 5, [&](const stand_in_line::ServersFreeConstPtr& m) { free = *m; });
-  auto line_pub = nh_.advertise<stand_in_line::LineState>("/feeds/line_state", 1);
+  std::optional<stand_in_line_msgs::ServersFree> free;
+  auto free_sub = nh_.subscribe<stand_in_line_msgs::ServersFree>(
+      "/feeds/servers_free", 5,
+      [&](const stand_in_line_msgs::ServersFreeConstPtr& m) { free = *m; });
+  auto line_pub = nh_.advertise<stand_in_line_msgs::LineState>("/feeds/line_state", 1);
   ASSERT_TRUE(SpinUntil([&] { return free.has_value() && line_pub.getNumSubscribers() > 0; }, 30.0))
       << "no servers_free from /feeds/sim";
   EXPECT_EQ(free->header.frame_id, "map");
@@ -255,7 +256,7 @@ TEST_F(SimTest, ServersFreeAndNoTillWithPeopleAhead) {
   ASSERT_EQ(free->lines[0].servers.size(), 2U);
   EXPECT_DOUBLE_EQ(free->lines[0].servers[1].y, 2.5);  // kiosk2
   ASSERT_EQ(free->lines[0].free.size(), 2U);
-  stand_in_line::LineState state;
+  stand_in_line_msgs::LineState state;
   state.robot_place = 3;
   state.robot_server = 1;
   line_pub.publish(state);

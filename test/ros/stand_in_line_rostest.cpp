@@ -32,24 +32,24 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "rostest_util.h"
-#include "stand_in_line/LineState.h"
-#include "stand_in_line/PersonArray.h"
-#include "stand_in_line/ServersFree.h"
-#include "stand_in_line/StandInLineAction.h"
 #include "stand_in_line/ros/node.h"
+#include "stand_in_line_msgs/LineState.h"
+#include "stand_in_line_msgs/PersonArray.h"
+#include "stand_in_line_msgs/ServersFree.h"
+#include "stand_in_line_msgs/StandInLineAction.h"
 
 namespace stand_in_line_ros {
 namespace {
 
-using Client = actionlib::SimpleActionClient<stand_in_line::StandInLineAction>;
+using Client = actionlib::SimpleActionClient<stand_in_line_msgs::StandInLineAction>;
 
 // A kinematic base under cmd_vel, its pose as tf map -> base_link, and empty detections.
 class ScriptedWorld {
  public:
   explicit ScriptedWorld(ros::NodeHandle& nh)
       : cmd_sub_(nh.subscribe("cmd_vel", 10, &ScriptedWorld::OnCmd, this)),
-        people_pub_(nh.advertise<stand_in_line::PersonArray>("people", 5)),
-        servers_pub_(nh.advertise<stand_in_line::ServersFree>("servers_free", 5)),
+        people_pub_(nh.advertise<stand_in_line_msgs::PersonArray>("people", 5)),
+        servers_pub_(nh.advertise<stand_in_line_msgs::ServersFree>("servers_free", 5)),
         line_sub_(nh.subscribe("line_state", 10, &ScriptedWorld::OnLine, this)),
         hold_sub_(nh.subscribe<std_msgs::Bool>(
             "navigation/hold_localization", 5,
@@ -66,7 +66,7 @@ class ScriptedWorld {
   double LastV() const { return v_; }
   // servers_free, published every tick once set; the robot_server of the last line_state. The
   // callbacks run on the test's AsyncSpinner, hence the lock.
-  void SetServers(const stand_in_line::ServersFree& servers) {
+  void SetServers(const stand_in_line_msgs::ServersFree& servers) {
     const std::lock_guard<std::mutex> lock(mutex_);
     servers_ = servers;
   }
@@ -83,7 +83,7 @@ class ScriptedWorld {
     w_ = t.angular.z;
     moved |= std::abs(v_) > 1e-3;
   }
-  void OnLine(const stand_in_line::LineState& s) {
+  void OnLine(const stand_in_line_msgs::LineState& s) {
     if (s.header.frame_id == "map") ++line_states;
     const std::lock_guard<std::mutex> lock(mutex_);
     robot_server_ = s.robot_server;
@@ -112,7 +112,7 @@ class ScriptedWorld {
       }
     }
     if (++ticks_ % 16 == 0) {  // a detection every 0.8 s: nobody there
-      stand_in_line::PersonArray people;
+      stand_in_line_msgs::PersonArray people;
       people.header.stamp = t.header.stamp;
       people.header.frame_id = "base_link";
       people_pub_.publish(people);
@@ -120,7 +120,7 @@ class ScriptedWorld {
   }
 
   std::mutex mutex_;  // guards servers_ and robot_server_
-  std::optional<stand_in_line::ServersFree> servers_;
+  std::optional<stand_in_line_msgs::ServersFree> servers_;
   int robot_server_ = -1;
   double v_ = 0, w_ = 0;
   int ticks_ = 0;
@@ -137,7 +137,7 @@ class ScriptedWorld {
 class FeedbackRecord {
  public:
   Client::SimpleFeedbackCallback Callback() {
-    return [self = state_](const stand_in_line::StandInLineFeedbackConstPtr& f) {
+    return [self = state_](const stand_in_line_msgs::StandInLineFeedbackConstPtr& f) {
       const std::lock_guard<std::mutex> lock(self->mutex);
       ++self->count;
       self->last = f->state;
@@ -161,9 +161,9 @@ class FeedbackRecord {
   std::shared_ptr<State> state_ = std::make_shared<State>();
 };
 
-stand_in_line::StandInLineGoal Goal(double x, double y, double direction,
-                                    const std::string& frame = "map") {
-  stand_in_line::StandInLineGoal g;
+stand_in_line_msgs::StandInLineGoal Goal(double x, double y, double direction,
+                                         const std::string& frame = "map") {
+  stand_in_line_msgs::StandInLineGoal g;
   g.service.header.frame_id = frame;
   g.service.point.x = x;
   g.service.point.y = y;
@@ -247,7 +247,7 @@ TEST_F(StandInLineNodeTest, InvalidGoalsAreRejectedWithAReasonAndTheNodeStaysUp)
   EXPECT_NE(client_.getResult()->reason.find("nowhere"), std::string::npos)
       << client_.getResult()->reason;
 
-  stand_in_line::StandInLineGoal nan_server = Goal(2.0, 0.0, 0.0);
+  stand_in_line_msgs::StandInLineGoal nan_server = Goal(2.0, 0.0, 0.0);
   nan_server.servers.resize(1);
   nan_server.servers[0].x = std::numeric_limits<double>::infinity();
   client_.sendGoal(nan_server);
@@ -325,14 +325,14 @@ TEST_F(StandInLineNodeTest, NobodyInLineTakesTheHeadAndSucceeds) {
 TEST_F(StandInLineNodeTest, AtTheHeadOfALineThatFeedsTwoTillsItWaitsThenGoesToTheFreeOne) {
   // The post 2 m ahead, the line extending west (away from the tills); two tills 1.5 m beyond the
   // post, 1 m to either side. Both are busy until the robot waits at the post.
-  stand_in_line::StandInLineGoal goal = Goal(2.0, 0.0, M_PI);
+  stand_in_line_msgs::StandInLineGoal goal = Goal(2.0, 0.0, M_PI);
   for (const double side : {1.0, -1.0}) {
     geometry_msgs::Pose2D p;
     p.x = 3.5;
     p.y = side;
     goal.servers.push_back(p);
   }
-  stand_in_line::ServersFree busy;
+  stand_in_line_msgs::ServersFree busy;
   busy.header.frame_id = "map";
   busy.lines.resize(1);
   busy.lines[0].service.x = 2.0;
@@ -354,7 +354,7 @@ TEST_F(StandInLineNodeTest, AtTheHeadOfALineThatFeedsTwoTillsItWaitsThenGoesToTh
   EXPECT_EQ(world_.RobotServer(), -1);
   EXPECT_LT(std::hypot(world_.x - 2.0, world_.y), 0.4) << world_.x << ", " << world_.y;
   // The second till frees: the robot goes there, says so in line_state, and is done there.
-  stand_in_line::ServersFree one_free = busy;
+  stand_in_line_msgs::ServersFree one_free = busy;
   one_free.lines[0].free = {false, true};
   world_.SetServers(one_free);
   ASSERT_TRUE(client_.waitForResult(ros::Duration(120.0)));

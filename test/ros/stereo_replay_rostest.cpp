@@ -19,9 +19,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rostest_util.h"
-#include "stand_in_line/PersonArray.h"
 #include "stand_in_line/perception/camera.h"
 #include "stand_in_line/ros/conversions.h"
+#include "stand_in_line_msgs/PersonArray.h"
 
 namespace stand_in_line_ros {
 namespace {
@@ -37,8 +37,8 @@ class StereoReplay : public ::testing::Test {
     right_pub_ = nh_.advertise<sensor_msgs::Image>("right/image_rect", 5);
     left_info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("left/camera_info", 5);
     right_info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("right/camera_info", 5);
-    people_sub_ = nh_.subscribe<stand_in_line::PersonArray>(
-        "people", 20, [this](const stand_in_line::PersonArray::ConstPtr& p) {
+    people_sub_ = nh_.subscribe<stand_in_line_msgs::PersonArray>(
+        "people", 20, [this](const stand_in_line_msgs::PersonArray::ConstPtr& p) {
           people_[p->header.stamp.toNSec()] = *p;
         });
     ASSERT_TRUE(SpinUntil(
@@ -64,7 +64,7 @@ class StereoReplay : public ::testing::Test {
   ros::NodeHandle nh_;
   ros::Publisher left_pub_, right_pub_, left_info_pub_, right_info_pub_;
   ros::Subscriber people_sub_;
-  std::map<uint64_t, stand_in_line::PersonArray> people_;  // by stamp [ns]
+  std::map<uint64_t, stand_in_line_msgs::PersonArray> people_;  // by stamp [ns]
 };
 
 TEST_F(StereoReplay, ReplayedStereoTopicsReproduceTheRecordedDetections) {
@@ -115,7 +115,7 @@ TEST_F(StereoReplay, ReplayedStereoTopicsReproduceTheRecordedDetections) {
   rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
   std::map<uint64_t, sensor_msgs::Image> lefts, rights;
   std::map<uint64_t, sensor_msgs::CameraInfo> left_infos, right_infos;
-  std::map<uint64_t, stand_in_line::PersonArray> recorded;
+  std::map<uint64_t, stand_in_line_msgs::PersonArray> recorded;
   for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
     const uint64_t t = m.getTime().toNSec();
     if (m.getTopic() == "left/image_rect") lefts[t] = *m.instantiate<sensor_msgs::Image>();
@@ -126,13 +126,13 @@ TEST_F(StereoReplay, ReplayedStereoTopicsReproduceTheRecordedDetections) {
     if (m.getTopic() == "right/camera_info") {
       right_infos[t] = *m.instantiate<sensor_msgs::CameraInfo>();
     }
-    if (m.getTopic() == "people") recorded[t] = *m.instantiate<stand_in_line::PersonArray>();
+    if (m.getTopic() == "people") recorded[t] = *m.instantiate<stand_in_line_msgs::PersonArray>();
   }
   ASSERT_EQ(recorded.size(), 3u);
   int people_total = 0;
   for (const auto& [t, want] : recorded) {
     ASSERT_TRUE(PublishAndWait(lefts.at(t), rights.at(t), left_infos.at(t), right_infos.at(t)));
-    const stand_in_line::PersonArray& got = people_.at(t);
+    const stand_in_line_msgs::PersonArray& got = people_.at(t);
     ASSERT_EQ(got.people.size(), want.people.size()) << "frame " << t;
     for (size_t i = 0; i < want.people.size(); ++i) {
       EXPECT_NEAR(got.people[i].position.x, want.people[i].position.x, 1e-3);

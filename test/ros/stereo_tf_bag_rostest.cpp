@@ -27,11 +27,11 @@
 #include <stereo_msgs/DisparityImage.h>
 #include "rostest_util.h"
 
-#include "stand_in_line/PersonArray.h"
 #include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/sim/scene.h"
 #include "stand_in_line/sim/stereo_renderer.h"
 #include "stand_in_line/sim/world.h"
+#include "stand_in_line_msgs/PersonArray.h"
 
 extern char** environ;
 
@@ -88,14 +88,14 @@ TEST(StereoTfBag, AFixedTiltedCameraKnownByTfPutsThePeopleWhereTheyAre) {
   mast.transform.rotation.w = q.w();
   broadcaster.sendTransform(mast);
 
-  std::map<uint64_t, stand_in_line::PersonArray> got, got_disparity;  // by stamp [ns]
-  ros::Subscriber sub = nh.subscribe<stand_in_line::PersonArray>(
-      "/people", 10, [&got](const stand_in_line::PersonArray::ConstPtr& p) {
+  std::map<uint64_t, stand_in_line_msgs::PersonArray> got, got_disparity;  // by stamp [ns]
+  ros::Subscriber sub = nh.subscribe<stand_in_line_msgs::PersonArray>(
+      "/people", 10, [&got](const stand_in_line_msgs::PersonArray::ConstPtr& p) {
         got[p->header.stamp.toNSec()] = *p;
       });
-  ros::Subscriber sub_disparity = nh.subscribe<stand_in_line::PersonArray>(
+  ros::Subscriber sub_disparity = nh.subscribe<stand_in_line_msgs::PersonArray>(
       "/people_from_disparity", 10,
-      [&got_disparity](const stand_in_line::PersonArray::ConstPtr& p) {
+      [&got_disparity](const stand_in_line_msgs::PersonArray::ConstPtr& p) {
         got_disparity[p->header.stamp.toNSec()] = *p;
       });
   ASSERT_TRUE(SpinUntil(
@@ -177,7 +177,7 @@ TEST(StereoTfBag, AFixedTiltedCameraKnownByTfPutsThePeopleWhereTheyAre) {
     const std::string input = source == &got ? "the pair" : "the disparity";
     for (const auto& [stamp, want] : truth) {
       ASSERT_EQ(source->count(stamp), 1u) << input;
-      const stand_in_line::PersonArray& people = source->at(stamp);
+      const stand_in_line_msgs::PersonArray& people = source->at(stamp);
       EXPECT_EQ(people.header.frame_id, "base_link");
       std::string all;
       for (const auto& p : people.people) {

@@ -21,10 +21,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rostest_util.h"
-#include "stand_in_line/PersonArray.h"
 #include "stand_in_line/perception/camera.h"
 #include "stand_in_line/perception/person.h"
 #include "stand_in_line/ros/conversions.h"
+#include "stand_in_line_msgs/PersonArray.h"
 
 namespace stand_in_line_ros {
 namespace {
@@ -87,13 +87,13 @@ class StereoVisionTest : public ::testing::Test {
   }
 
   // Publishes the sample pair and returns the people detected in it (nullopt on a time-out).
-  std::optional<stand_in_line::PersonArray> DetectSample(ros::Time stamp) {
+  std::optional<stand_in_line_msgs::PersonArray> DetectSample(ros::Time stamp) {
     Publish(Image(left_, "camera_left"), Image(right_, "camera_right"), stamp);
     const bool got = SpinUntil([&] { return Latest(stamp).has_value(); }, 30.0);
     return got ? Latest(stamp) : std::nullopt;
   }
 
-  std::optional<stand_in_line::PersonArray> Latest(ros::Time stamp) const {
+  std::optional<stand_in_line_msgs::PersonArray> Latest(ros::Time stamp) const {
     for (const auto& p : people_) {
       if (p.header.stamp == stamp) return p;
     }
@@ -110,7 +110,7 @@ class StereoVisionTest : public ::testing::Test {
            ros::service::call(kNode + "/set_parameters", srv);
   }
 
-  void OnPeople(const stand_in_line::PersonArray& msg) { people_.push_back(msg); }
+  void OnPeople(const stand_in_line_msgs::PersonArray& msg) { people_.push_back(msg); }
   void OnMarkers(const visualization_msgs::MarkerArray& msg) { markers_.push_back(msg); }
   void OnDiagnostics(const diagnostic_msgs::DiagnosticArray& msg) { diagnostics_.push_back(msg); }
 
@@ -120,7 +120,7 @@ class StereoVisionTest : public ::testing::Test {
   ros::Subscriber people_sub_, markers_sub_, diagnostics_sub_;
   cv::Mat left_, right_;
   sensor_msgs::CameraInfo left_info_, right_info_;
-  std::vector<stand_in_line::PersonArray> people_;
+  std::vector<stand_in_line_msgs::PersonArray> people_;
   std::vector<visualization_msgs::MarkerArray> markers_;
   std::vector<diagnostic_msgs::DiagnosticArray> diagnostics_;
 };
@@ -139,7 +139,7 @@ TEST_F(StereoVisionTest, PublishedPairGivesThePeople) {
       stand_in_line::perception::PeopleFromJson(nlohmann::json::parse(file)["people"]);
   ASSERT_EQ(people->people.size(), truth.size());
   for (const DetectedPerson& t : truth) {
-    const stand_in_line::Person* match = nullptr;
+    const stand_in_line_msgs::Person* match = nullptr;
     for (const auto& p : people->people) {
       if (std::hypot(p.position.x - t.x, p.position.y - t.y) < 0.05) match = &p;
     }
@@ -244,10 +244,10 @@ TEST_F(StereoVisionTest, DepthImageGivesThePeople) {
   ASSERT_EQ(mm.type(), CV_16UC1);
   ros::Publisher depth_pub = nh_.advertise<sensor_msgs::Image>("depth/image_rect", 2);
   ros::Publisher info_pub = nh_.advertise<sensor_msgs::CameraInfo>("depth/camera_info", 2);
-  std::vector<stand_in_line::PersonArray> got;
-  ros::Subscriber sub = nh_.subscribe<stand_in_line::PersonArray>(
+  std::vector<stand_in_line_msgs::PersonArray> got;
+  ros::Subscriber sub = nh_.subscribe<stand_in_line_msgs::PersonArray>(
       "depth_test/people", 5,
-      [&got](const stand_in_line::PersonArrayConstPtr& m) { got.push_back(*m); });
+      [&got](const stand_in_line_msgs::PersonArrayConstPtr& m) { got.push_back(*m); });
   ASSERT_TRUE(SpinUntil(
       [&] {
         return depth_pub.getNumSubscribers() > 0 && info_pub.getNumSubscribers() > 0 &&

@@ -10,8 +10,8 @@
 namespace stand_in_line::perception {
 
 // How sure a detection is and how far off it may be: what a detection carries beyond the
-// detector's own output (the ROS layer's stand_in_line/Person, the tracker's gating). The paper
-// gives no error model; the defaults are chosen as follows.
+// detector's own output (the ROS layer's stand_in_line_msgs/Person, the tracker's gating). The
+// paper gives no error model; the defaults are chosen as follows.
 struct PersonErrorModel {
   // [px] disparity noise after sub-pixel refinement (stereo_matcher.h's refine step); stereo
   // range noise then grows as range^2 * sigma_d / (fx * baseline).

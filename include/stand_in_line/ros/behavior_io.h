@@ -5,14 +5,16 @@
 // tf, where the headless trials read and drive the simulator.
 //
 // Subscribes:
-//   people        stand_in_line/PersonArray  detections (stereo_vision), transformed to ~map_frame
+//   people        stand_in_line_msgs/PersonArray  detections (stereo_vision), transformed to
+//   ~map_frame
 //                 at their stamp with tf2; a detection farther than max_detection_range_m from
 //                 its frame's origin is dropped (robot::PeopleInMap, as in the trials)
 //   scan, sonar/<i>, bump  the range sensors through RangeInput (ros/range_input.h: the same
 //                 reading as base_control's and navigation's), i = 0 .. ~sonar_count-1
 //   speech/answer std_msgs/String            answers to "are you in line?" ("yes..." / "no...")
 //   speech/done   std_msgs/String            an utterance has been spoken
-//   servers_free  stand_in_line/ServersFree  which servers of a line that feeds several are free
+//   servers_free  stand_in_line_msgs/ServersFree  which servers of a line that feeds several are
+//   free
 //                 (the sim publishes its ground truth; see ServersFree below)
 //   cup_holder/image_raw  sensor_msgs/Image  (only when constructed with the cup camera)
 // Publishes:
@@ -20,8 +22,9 @@
 //                              driven by navigation::GoToGoal (base_control guards it)
 //   pan_tilt/command           sensor_msgs/JointState pan and tilt targets (URDF: tilt + = down)
 //   speech/say                 std_msgs/String
-//   line_state                 stand_in_line/LineState  the line as the behaviour believes it (map)
-//   line_markers               visualization_msgs/MarkerArray  personal spaces of the people in
+//   line_state                 stand_in_line_msgs/LineState  the line as the behaviour believes it
+//   (map) line_markers               visualization_msgs/MarkerArray  personal spaces of the people
+//   in
 //                              line (ns "space"), the line as a chain from the point of service
 //                              through them to the robot (ns "chain"), the join pose (ns "join")
 //   navigation/hold_localization  std_msgs/Bool (latched) true while the robot is at the line
@@ -44,12 +47,12 @@
 #include <tf2_ros/transform_listener.h>
 #include <opencv2/core.hpp>
 
-#include "stand_in_line/PersonArray.h"
-#include "stand_in_line/ServersFree.h"
 #include "stand_in_line/behavior/stand_in_line.h"
 #include "stand_in_line/navigation/go_to_goal.h"
 #include "stand_in_line/ros/node.h"
 #include "stand_in_line/ros/range_input.h"
+#include "stand_in_line_msgs/PersonArray.h"
+#include "stand_in_line_msgs/ServersFree.h"
 
 namespace stand_in_line_ros {
 
@@ -107,11 +110,11 @@ class BehaviorIo {
   const std::string& base_frame() const { return base_frame_; }
 
  private:
-  void OnPeople(const stand_in_line::PersonArray::ConstPtr& msg);
+  void OnPeople(const stand_in_line_msgs::PersonArray::ConstPtr& msg);
   void OnAnswer(const std_msgs::String& msg);
   void OnDone(const std_msgs::String& msg);
   void OnCupImage(const sensor_msgs::Image::ConstPtr& msg);
-  void OnServersFree(const stand_in_line::ServersFree::ConstPtr& msg);
+  void OnServersFree(const stand_in_line_msgs::ServersFree::ConstPtr& msg);
 
   BehaviorIoOptions options_;
   std::string map_frame_;
@@ -122,11 +125,11 @@ class BehaviorIo {
   tf2_ros::TransformListener tf_listener_;
   std::unique_ptr<RangeInput> ranges_;
 
-  std::optional<stand_in_line::PersonArray> people_;  // the last detection not yet used
+  std::optional<stand_in_line_msgs::PersonArray> people_;  // the last detection not yet used
   stand_in_line::behavior::Answer answer_ = stand_in_line::behavior::Answer::kNone;
   int speech_pending_ = 0;
   std::optional<cv::Mat> cup_image_;
-  std::optional<stand_in_line::ServersFree> servers_free_;  // the last one, in ~map_frame
+  std::optional<stand_in_line_msgs::ServersFree> servers_free_;  // the last one, in ~map_frame
   std::optional<bool> at_line_, perceive_;
 
   ros::Publisher cmd_pub_, pan_tilt_pub_, say_pub_, line_pub_, markers_pub_, hold_pub_, enable_pub_;

@@ -27,9 +27,6 @@
 #include <boost/array.hpp>
 #include <opencv2/core.hpp>
 
-#include "stand_in_line/LineState.h"
-#include "stand_in_line/PersonArray.h"
-#include "stand_in_line/ServersFree.h"
 #include "stand_in_line/behavior/stand_in_line.h"
 #include "stand_in_line/common/geometry.h"
 #include "stand_in_line/navigation/occupancy_map.h"
@@ -37,40 +34,42 @@
 #include "stand_in_line/perception/person.h"
 #include "stand_in_line/perception/person_error.h"
 #include "stand_in_line/social/line_model.h"
+#include "stand_in_line_msgs/LineState.h"
+#include "stand_in_line_msgs/PersonArray.h"
+#include "stand_in_line_msgs/ServersFree.h"
 
 namespace stand_in_line_ros {
 
-stand_in_line::Person ToRos(const stand_in_line::perception::DetectedPerson& person,
-                            const stand_in_line::perception::PersonErrorModel& model);
+stand_in_line_msgs::Person ToRos(const stand_in_line::perception::DetectedPerson& person,
+                                 const stand_in_line::perception::PersonErrorModel& model);
 // The people as a geometry_msgs/PoseArray for consumers that know no stand_in_line message (rviz,
 // trackers): each person's body centre on the floor (z = 0) and facing as a yaw, in order, with
 // the array's header.
-geometry_msgs::PoseArray PosesToRos(const stand_in_line::PersonArray& people);
-stand_in_line::PersonArray ToRos(
+geometry_msgs::PoseArray PosesToRos(const stand_in_line_msgs::PersonArray& people);
+stand_in_line_msgs::PersonArray ToRos(
     const std::vector<stand_in_line::perception::DetectedPerson>& people,
     const std_msgs::Header& header, const stand_in_line::perception::PersonErrorModel& model);
 // The detector's fields back (the Hough score is not carried: it comes back as 0).
-stand_in_line::perception::DetectedPerson FromRos(const stand_in_line::Person& person);
+stand_in_line::perception::DetectedPerson FromRos(const stand_in_line_msgs::Person& person);
 std::vector<stand_in_line::perception::DetectedPerson> FromRos(
-    const stand_in_line::PersonArray& people);
+    const stand_in_line_msgs::PersonArray& people);
 
 // The line of people as LineModel found it among `people` (LineResult's indices point into
 // them): the people in line from the head, end = the last of them (-1: nobody in line), the join
 // pose, the query's service point and direction (the end's local direction when two or more are
 // in line), and the robot's place and behaviour state as given.
-stand_in_line::LineState ToRos(const std::vector<stand_in_line::perception::DetectedPerson>& people,
-                               const stand_in_line::social::LineQuery& query,
-                               const stand_in_line::social::LineResult& result,
-                               const std_msgs::Header& header, int robot_place,
-                               const std::string& robot_state,
-                               const stand_in_line::perception::PersonErrorModel& model);
+stand_in_line_msgs::LineState ToRos(
+    const std::vector<stand_in_line::perception::DetectedPerson>& people,
+    const stand_in_line::social::LineQuery& query, const stand_in_line::social::LineResult& result,
+    const std_msgs::Header& header, int robot_place, const std::string& robot_state,
+    const stand_in_line::perception::PersonErrorModel& model);
 
 // Which of `service`'s servers are free by `msg` (both in one frame): the line whose point of
 // service lies within `tolerance_m` of service.point, and for each of service.servers the
 // nearest of that line's servers within `tolerance_m`. A server not found (no such line in the
 // message, no server near it) is not free: the robot then waits at the post, as for a busy one.
 // Returns one flag per service.servers.
-std::vector<bool> ServersFreeFor(const stand_in_line::ServersFree& msg,
+std::vector<bool> ServersFreeFor(const stand_in_line_msgs::ServersFree& msg,
                                  const stand_in_line::behavior::ServicePoint& service,
                                  double tolerance_m = 0.5);
 

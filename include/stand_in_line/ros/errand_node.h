@@ -68,9 +68,7 @@
 #include <move_base_msgs/MoveBaseAction.h>
 #include <ros/ros.h>
 
-#include "stand_in_line/BuyCoffeeAction.h"
 #include "stand_in_line/LineModelConfig.h"
-#include "stand_in_line/StandInLineAction.h"
 #include "stand_in_line/common/option_fields.h"
 #include "stand_in_line/robot/errand.h"
 #include "stand_in_line/robot/motion.h"
@@ -82,14 +80,16 @@
 #include "stand_in_line/ros/node.h"
 #include "stand_in_line/ros/option_sections.h"
 #include "stand_in_line/ros/reconfigure.h"
+#include "stand_in_line_msgs/BuyCoffeeAction.h"
+#include "stand_in_line_msgs/StandInLineAction.h"
 
 namespace stand_in_line_ros {
 
 // The goal that joins line `line` of `site` (an index into its service points, a line people
 // queue in, not a fed server): its point of service and direction, and the servers it feeds, in
 // frame `frame` (the site's map). Throws std::out_of_range for another index.
-stand_in_line::StandInLineGoal LineGoalOf(const stand_in_line::robot::Site& site, int line,
-                                          const std::string& frame = "map");
+stand_in_line_msgs::StandInLineGoal LineGoalOf(const stand_in_line::robot::Site& site, int line,
+                                               const std::string& frame = "map");
 
 // The robot's configuration from ~package_root (default: found above the working directory).
 stand_in_line::robot::RobotConfig LoadRobotConfig(NodeParams* params);
@@ -108,10 +108,10 @@ template <typename Action>
 struct ErrandAction;
 
 template <>
-struct ErrandAction<stand_in_line::StandInLineAction> {
-  using Goal = stand_in_line::StandInLineGoal;
-  using Feedback = stand_in_line::StandInLineFeedback;
-  using Result = stand_in_line::StandInLineResult;
+struct ErrandAction<stand_in_line_msgs::StandInLineAction> {
+  using Goal = stand_in_line_msgs::StandInLineGoal;
+  using Feedback = stand_in_line_msgs::StandInLineFeedback;
+  using Result = stand_in_line_msgs::StandInLineResult;
   static constexpr const char* kNode = "stand_in_line";
   static constexpr const char* kAction = "stand_in_line";
   static constexpr stand_in_line::robot::Errand::Kind kKind =
@@ -130,10 +130,10 @@ struct ErrandAction<stand_in_line::StandInLineAction> {
 };
 
 template <>
-struct ErrandAction<stand_in_line::BuyCoffeeAction> {
-  using Goal = stand_in_line::BuyCoffeeGoal;
-  using Feedback = stand_in_line::BuyCoffeeFeedback;
-  using Result = stand_in_line::BuyCoffeeResult;
+struct ErrandAction<stand_in_line_msgs::BuyCoffeeAction> {
+  using Goal = stand_in_line_msgs::BuyCoffeeGoal;
+  using Feedback = stand_in_line_msgs::BuyCoffeeFeedback;
+  using Result = stand_in_line_msgs::BuyCoffeeResult;
   static constexpr const char* kNode = "coffee_task";
   static constexpr const char* kAction = "buy_coffee";
   static constexpr stand_in_line::robot::Errand::Kind kKind =

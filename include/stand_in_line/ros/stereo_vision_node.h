@@ -25,7 +25,7 @@
 //                                       the rectified pair (its intrinsics; the baseline is the
 //                                       disparity's T): no second stereo matching
 // Publishes:
-//   people          stand_in_line/PersonArray, stamped with the left image's time
+//   people          stand_in_line_msgs/PersonArray, stamped with the left image's time
 //   people_poses    geometry_msgs/PoseArray: the same people as poses (body centre, facing as yaw),
 //                   for consumers that know no stand_in_line message
 //   people_markers  visualization_msgs/MarkerArray: the paper's Figure 8 per person (chest
@@ -69,7 +69,7 @@
 //                     (default 0.5: the simulator's pair comes at 1.25 Hz; a real camera is faster)
 //   ~sync_queue_size  message_filters queue, in [1, 100] (default 5)
 //   ~disparity_sigma_px, ~min_position_sigma_m, ~facing_sigma_rad  the error model of
-//                     stand_in_line/Person's covariance (perception/person_error.h)
+//                     stand_in_line_msgs/Person's covariance (perception/person_error.h)
 //                     (in [0, 100] px, [0, 10] m, [0, pi] rad); ~depth_baseline in [0.001, 2] m
 // A parameter out of its range is refused (one FATAL line naming it, exit 1).
 // dynamic_reconfigure (cfg/StereoVision.cfg): the detection thresholds, starting from the options'.

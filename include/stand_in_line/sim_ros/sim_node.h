@@ -31,7 +31,8 @@
 //                             subscribes
 //   speech/answer             std_msgs/String       "yes" or "no": the answer of the person asked
 //                                                   "... in line?" (once, when they answer)
-//   servers_free              stand_in_line/ServersFree  latched, frame map: per line that feeds
+//   servers_free              stand_in_line_msgs/ServersFree  latched, frame map: per line that
+//   feeds
 //                             several servers, its post, its servers and which are free (nobody
 //                             there or walking there); what the robot would see of the counters;
 //                             on a change and every ~people_period_s (none without such a line)
@@ -50,7 +51,7 @@
 //   speech/say         std_msgs/String       what the robot says (the attendant hears an order
 //                                            for coffee, the person in front a question)
 //   stereo/enable      std_msgs/Bool         render the stereo pair (default true)
-//   line_state         stand_in_line/LineState  the robot stands in line when robot_place >= 0
+//   line_state         stand_in_line_msgs/LineState  the robot stands in line when robot_place >= 0
 //                      (the nearest service point's line, with robot_place people ahead), and
 //                      leaves it when robot_place is -1: the crowd behind then keeps its distance
 //                      and the attendant serves it at the head. In a line that feeds several
@@ -92,11 +93,11 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include "stand_in_line/LineState.h"
-#include "stand_in_line/ServersFree.h"
 #include "stand_in_line/ros/diagnostics.h"
 #include "stand_in_line/sim/robot_model.h"
 #include "stand_in_line/sim/simulation.h"
+#include "stand_in_line_msgs/LineState.h"
+#include "stand_in_line_msgs/ServersFree.h"
 
 namespace stand_in_line_ros {
 
@@ -104,8 +105,8 @@ namespace stand_in_line_ros {
 visualization_msgs::MarkerArray SimPeopleMarkers(const stand_in_line::sim::Simulation& sim,
                                                  const ros::Time& stamp);
 // The lines of `sim` that feed several servers, with which servers are free (servers_free above).
-stand_in_line::ServersFree SimServersFree(const stand_in_line::sim::Simulation& sim,
-                                          const ros::Time& stamp);
+stand_in_line_msgs::ServersFree SimServersFree(const stand_in_line::sim::Simulation& sim,
+                                               const ros::Time& stamp);
 
 class SimNode {
  public:
@@ -131,7 +132,7 @@ class SimNode {
   void OnJointStates(const sensor_msgs::JointState& joints);
   void OnSay(const std_msgs::String& text);
   void OnEnable(const std_msgs::Bool& enable);
-  void OnLineState(const stand_in_line::LineState& state);
+  void OnLineState(const stand_in_line_msgs::LineState& state);
 
   void Run();  // the stepping thread
   void ApplyInbox();
@@ -152,7 +153,7 @@ class SimNode {
   std::string pan_joint_, tilt_joint_;
   double next_camera_ = 0, next_people_ = 0;
   bool cup_published_ = false;
-  std::optional<stand_in_line::ServersFree> servers_published_;  // the last one sent
+  std::optional<stand_in_line_msgs::ServersFree> servers_published_;  // the last one sent
 
   std::mutex mutex_;  // guards inbox_ and the sim time the callbacks read
   Inbox inbox_;

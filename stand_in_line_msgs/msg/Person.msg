@@ -12,3 +12,9 @@ uint32 points                 # distance-map cells in the person's cluster
 float64 confidence            # [0, 1] how sure the detector is (1 = a full chest rim voted); 0 = unknown
 # Row-major 3x3 covariance of (x, y, facing) [m^2, m rad, rad^2]; all zeros = unknown.
 float64[9] covariance
+# The same person for consumers that fuse poses (as spencer_tracking_msgs/DetectedPerson carries
+# them): position and facing as a pose (orientation = the facing about +z) with the covariance
+# above in its x, y and yaw entries; z, roll and pitch are not measured (a person stands upright
+# on the floor) and carry a variance of 99999, spencer's convention for an unmeasured axis. All
+# zeros when the covariance above is unknown.
+geometry_msgs/PoseWithCovariance pose
