@@ -97,6 +97,7 @@ const Plan& Navigator::SetGoal(const Pose2& goal, bool align, const Pose2& pose,
   goal_ = goal;
   align_ = align;
   replans_ = 0;
+  resumed_at_.reset();
   seen_.clear();
   planner_.ClearObstacles();
   plan_ = planner_.MakePlan(Xy(pose), Xy(goal));
@@ -242,6 +243,11 @@ NavigatorOutput Navigator::Step(const NavigatorInput& input) {
       if (translating && (input.base_blocked || WayBlocked(input))) {
         state_ = NavState::kBlocked;
         blocked_since_ = input.time;
+        constexpr double kProgressM = 0.3;  // [m] less than this since going on: the same block
+        if (!resumed_at_ || (Xy(input.pose) - *resumed_at_).norm() >= kProgressM) {
+          block_began_ = input.time;
+        }
+        resumed_at_.reset();
         out.message = input.base_blocked ? "base control stopped for an obstacle"
                                          : "a return lies on the path ahead";
         break;
@@ -250,7 +256,7 @@ NavigatorOutput Navigator::Step(const NavigatorInput& input) {
       break;
     }
     case NavState::kBlocked: {
-      if (input.time - blocked_since_ >= options_.give_up_s) {
+      if (input.time - block_began_ >= options_.give_up_s) {
         state_ = NavState::kFailed;
         out.failed = true;
         out.message = "blocked for " + std::to_string(options_.give_up_s) + " s without a path";
@@ -258,7 +264,16 @@ NavigatorOutput Navigator::Step(const NavigatorInput& input) {
       }
       const bool waited = input.time - blocked_since_ >= options_.blocked_wait_s;
       const bool retry = input.time - last_replan_ >= options_.replan_interval_s;
-      if (waited && retry && Replan(input, &out)) state_ = NavState::kFollowing;
+      if (!waited || !retry) break;
+      if (Replan(input, &out)) {
+        state_ = NavState::kFollowing;
+        resumed_at_.reset();
+      } else if (!input.base_blocked && !WayBlocked(input)) {
+        // No way around what the robot remembers, yet nothing lies on the path ahead now.
+        state_ = NavState::kFollowing;
+        resumed_at_ = Xy(input.pose);
+        out.message += "; the way ahead is clear: going on along the current path";
+      }
       break;
     }
   }

@@ -95,9 +95,12 @@ struct NavRun {
 
 // Navigator -> BaseControl -> a base ramping at 0.5 m/s^2; the true pose is the estimate.
 // `estimate_offset`: the navigator's estimate is the truth shifted by this (a localization error).
+// Until `guard_down_until` [s] base control holds the base (as while it restarts without fresh
+// readings): every translation is refused and reported blocked.
 NavRun Navigate(const OccupancyMap& map, const std::vector<Circle>& people, Pose2 pose,
                 const Pose2& goal, NavigatorOptions options, double limit,
-                const Eigen::Vector2d& estimate_offset = Eigen::Vector2d::Zero()) {
+                const Eigen::Vector2d& estimate_offset = Eigen::Vector2d::Zero(),
+                double guard_down_until = 0.0) {
   Navigator nav(map, GridPlannerOptions{}, PathFollowerOptions{}, options);
   BaseControl guard{BaseControlOptions{}};
   GridPlannerOptions bare;  // clearance to walls only, for the measurement
@@ -123,7 +126,11 @@ NavRun Navigate(const OccupancyMap& map, const std::vector<Circle>& people, Pose
       run.time = t;
       break;
     }
-    const BaseControlOutput safe = guard.Step(t, out.velocity, in.readings, t, false);
+    BaseControlOutput safe = guard.Step(t, out.velocity, in.readings, t, false);
+    if (t < guard_down_until) {
+      safe.blocked = safe.blocked || out.velocity.v != 0.0;
+      safe.velocity = {};
+    }
     blocked = safe.blocked;
     for (int k = 0; k < 10; ++k) {
       const double dt = kDt / 10;
@@ -221,6 +228,33 @@ TEST(Navigator, ThroughANarrowDoorwayWhoseJambsTheMapExplains) {
   const NavRun closed = Navigate(map, {}, {1.0, 0.8, 0.0}, goal, blind, 200.0, error);
   EXPECT_FALSE(closed.arrived && closed.time < run.time + 5.0)
       << "the narrow door is as easy without the map's explanation: the test no longer tests it";
+}
+
+// The fault test's doorway (test/ros/faults.test): base control held the base while it restarted,
+// and the re-plans made meanwhile found the doorway shut by returns they took for obstacles (here
+// the jambs, with the map's explanation off). Once base control is back, nothing lies on the
+// path: the robot goes on along it rather than waiting out give_up_s for a new one.
+TEST(Navigator, GoesOnAlongItsPathWhenTheWayClearsThoughNoNewPathIsFound) {
+  const OccupancyMap map = NarrowDoor();
+  const Pose2 goal{5.0, 1.5, 0.0};
+  NavigatorOptions blind;
+  blind.map_explained_m = 0.0;  // every jamb return is marked: each re-plan fails
+  blind.give_up_s = 60.0;
+  const Pose2 start{2.0, 1.45, 0.0};  // 0.5 m before the doorway, on its centre line
+  const NavRun held = Navigate(map, {}, start, goal, blind, 200.0, Eigen::Vector2d::Zero(), 10.0);
+  ASSERT_TRUE(held.arrived) << held.failure;
+  EXPECT_LT(held.time, 40.0);
+  // A person standing in the doorway is still a block: no going on into them, and the goal fails
+  // give_up_s after the block began, resumes and all.
+  NavigatorOptions patient;
+  patient.give_up_s = 20.0;
+  const std::vector<Circle> person = {{{3.0, 1.45}, 0.2}};
+  const NavRun blocked =
+      Navigate(map, person, start, goal, patient, 200.0, Eigen::Vector2d::Zero(), 10.0);
+  EXPECT_FALSE(blocked.arrived);
+  ASSERT_TRUE(blocked.failed);
+  EXPECT_LT(blocked.time, 35.0) << "the give-up clock started over";
+  EXPECT_GT(blocked.min_gap_people, 0.05);
 }
 
 TEST(Navigator, SetGoalFailsForAnUnreachableGoal) {

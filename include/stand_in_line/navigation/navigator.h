@@ -8,9 +8,15 @@
 //
 //   SetGoal ─► kFollowing ─┬─ reached ─────────────────────► kArrived
 //                          └─ blocked ─► kBlocked (wait blocked_wait_s)
-//                                ├─ the way cleared ─► kFollowing (same path)
 //                                ├─ re-plan around the seen obstacles ─► kFollowing
+//                                ├─ no new path, but the way cleared ─► kFollowing (same path)
 //                                └─ no path for give_up_s ─► kFailed
+//
+// The way has cleared when base control no longer stops the base and no return lies on the path
+// ahead. That matters when the re-plans fail for what is no longer there: obstacles remembered
+// for obstacle_memory_s (a person who has walked on), or returns marked while the robot stood
+// blocked for another reason (base control without fresh readings, e.g. while it restarts). A
+// block met again before the robot got kProgressM on is the same block: its give_up_s runs on.
 //
 // Frames: the goal and the pose in the map frame, readings in base_link. No clock: every Step
 // carries the time [s]. No ROS.
@@ -109,7 +115,9 @@ class Navigator {
   Pose2 goal_;
   bool align_ = false;
   Plan plan_;
-  double blocked_since_ = 0;
+  double blocked_since_ = 0;  // [s] this stop began (blocked_wait_s)
+  double block_began_ = 0;    // [s] the block began (give_up_s), kept over resumes without progress
+  std::optional<Eigen::Vector2d> resumed_at_;  // where the robot went on along the same path
   double last_replan_ = -1e300;
   int replans_ = 0;
   struct Seen {
