@@ -70,8 +70,24 @@ void BehaviorIo::OnAnswer(const std_msgs::String& msg) {
   }
 }
 
-void BehaviorIo::OnDone(const std_msgs::String& /*msg*/) {
-  speech_pending_ = std::max(0, speech_pending_ - 1);
+void BehaviorIo::OnDone(const std_msgs::String& msg) { speech_.Done(msg.data); }
+
+void BehaviorIo::KeepSpeech() {
+  bool lost = false;
+  const std::vector<std::string> again = speech_.Step(say_pub_.getNumSubscribers() > 0, &lost);
+  if (lost) {
+    ROS_WARN(
+        "%s: nobody takes speech/say (is text_to_speech running?): %zu utterance(s) "
+        "unspoken, to be said again when it is back",
+        ros::this_node::getName().c_str(), speech_.Unspoken());
+  }
+  for (const std::string& text : again) {
+    std_msgs::String s;
+    s.data = text;
+    say_pub_.publish(s);
+    ROS_WARN("%s: text_to_speech is back: says again \"%s\"", ros::this_node::getName().c_str(),
+             text.c_str());
+  }
 }
 
 void BehaviorIo::OnCupImage(const sensor_msgs::Image::ConstPtr& msg) {
@@ -117,7 +133,7 @@ std::vector<bool> BehaviorIo::ServersFree(const stand_in_line::behavior::Service
   return ServersFreeFor(*servers_free_, service);
 }
 
-bool BehaviorIo::SpeechDone() const { return speech_pending_ == 0; }
+bool BehaviorIo::SpeechDone() const { return speech_.AllSpoken(); }
 
 std::optional<cv::Mat> BehaviorIo::TakeCupImage() {
   return std::exchange(cup_image_, std::nullopt);
@@ -125,6 +141,7 @@ std::optional<cv::Mat> BehaviorIo::TakeCupImage() {
 
 bool BehaviorIo::Sense(const ros::Time& now, stand_in_line::behavior::StandInLineInput* in,
                        std::string* why, std::string* detail) {
+  KeepSpeech();
   in->time = now.toSec();
   try {
     const geometry_msgs::TransformStamped pose =
@@ -174,7 +191,7 @@ bool BehaviorIo::Act(const std::optional<Pose2>& goal,
   if (speech) {
     std_msgs::String s;
     s.data = *speech;
-    ++speech_pending_;
+    speech_.Sent(*speech);
     say_pub_.publish(s);
     ROS_INFO("%s: says \"%s\"", ros::this_node::getName().c_str(), speech->c_str());
   }

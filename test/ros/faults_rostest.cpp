@@ -1,5 +1,6 @@
 // Losing a module mid-errand (test/ros/faults.test): the coffee errand runs while the test kills
-// navigation while the robot drives to the counter, stereo_vision while it stands in line, and
+// navigation while the robot drives to the counter (in the office, near its door, and again in
+// the hall), stereo_vision while it stands in line, text_to_speech once the order is placed, and
 // base_control while it drives back, each with `rosnode kill` (coffee_run.launch respawns them
 // 1 s later). Checked: the base
 // stops within 1 s of sim time of each kill while driving (base_control's command watchdog when
@@ -10,6 +11,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -120,19 +122,29 @@ TEST(Faults, LosingAModuleStopsTheBaseTheModuleReturnsAndTheErrandEnds) {
     EXPECT_TRUE(WaitUntil([&] { return NodeAlive(node); }, 30.0)) << node << " did not come back";
   };
 
-  // Driving on `leg` in the open hall (x in [12, 28] m: the office and its door are at x < 5,
-  // the kiosk at x = 34.9). Killed in the office doorway instead, a respawned navigation failed
-  // its re-plans there ("no path from (3.00, 14.68)": returns of the jambs marked as obstacles
-  // while its estimate settles) in 2 of 3 runs: a known fault, not what this test checks.
-  const auto driving = [&](const std::string& leg) {
-    return [&, leg] {
-      return State().rfind(leg, 0) == 0 && speed > 0.1 && odom_x > 12.0 && odom_x < 28.0;
+  // Driving on `leg` with x in [from, to] m: the office and its door are at x < 5, the hall
+  // beyond, the kiosk at x = 34.9. (Killed near the office door, a respawned navigation used to
+  // fail its re-plans there, "no path from (3.00, 14.68)", with the jambs' returns marked while
+  // its estimate settled; navigation::Navigator now goes on along its path once the way ahead is
+  // clear.)
+  const auto driving = [&](const std::string& leg, double from, double to) {
+    return [&, leg, from, to] {
+      return State().rfind(leg, 0) == 0 && speed > 0.1 && odom_x > from && odom_x < to;
     };
   };
-  kill_and_check("/navigation", driving("navigate_to_counter"), true);
-  kill_and_check(
-      "/stereo_vision", [&] { return State().rfind("stand_in_line", 0) == 0; }, false);
-  kill_and_check("/base_control", driving("navigate_back"), true);
+  const auto in_state = [&](const std::vector<std::string>& states) {
+    return [&, states] {
+      const std::string s = State();
+      return std::any_of(states.begin(), states.end(),
+                         [&](const std::string& x) { return s.rfind(x, 0) == 0; });
+    };
+  };
+  kill_and_check("/navigation", driving("navigate_to_counter", 0.0, 5.0), true);
+  kill_and_check("/navigation", driving("navigate_to_counter", 12.0, 28.0), true);
+  kill_and_check("/stereo_vision", in_state({"stand_in_line"}), false);
+  // The thanks after the cup must still be spoken (BehaviorIo says again what was unspoken).
+  kill_and_check("/text_to_speech", in_state({"place_order", "wait_for_cup"}), false);
+  kill_and_check("/base_control", driving("navigate_back", 12.0, 28.0), true);
 
   // Nothing hangs: the errand ends, delivered or aborted with its reason.
   ASSERT_TRUE(WaitUntil([&] { return client.getState().isDone(); }, left()))

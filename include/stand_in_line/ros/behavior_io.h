@@ -5,26 +5,27 @@
 // tf, where the headless trials read and drive the simulator.
 //
 // Subscribes:
-//   people        stand_in_line_msgs/PersonArray  detections (stereo_vision), transformed to
-//   ~map_frame
-//                 at their stamp with tf2; a detection farther than max_detection_range_m from
-//                 its frame's origin is dropped (robot::PeopleInMap, as in the trials)
+//   people        stand_in_line_msgs/PersonArray  detections (stereo_vision), transformed
+//                 to ~map_frame at their stamp with tf2; a detection farther than
+//                 max_detection_range_m from its frame's origin is dropped (robot::PeopleInMap,
+//                 as in the trials)
 //   scan, sonar/<i>, bump  the range sensors through RangeInput (ros/range_input.h: the same
 //                 reading as base_control's and navigation's), i = 0 .. ~sonar_count-1
 //   speech/answer std_msgs/String            answers to "are you in line?" ("yes..." / "no...")
 //   speech/done   std_msgs/String            an utterance has been spoken
-//   servers_free  stand_in_line_msgs/ServersFree  which servers of a line that feeds several are
-//   free
-//                 (the sim publishes its ground truth; see ServersFree below)
+//   servers_free  stand_in_line_msgs/ServersFree  which servers of a line that feeds several
+//                 are free (the sim publishes its ground truth; see ServersFree below)
 //   cup_holder/image_raw  sensor_msgs/Image  (only when constructed with the cup camera)
 // Publishes:
 //   cmd_vel                    geometry_msgs/Twist    the behaviour's velocity, or its motion goal
 //                              driven by navigation::GoToGoal (base_control guards it)
 //   pan_tilt/command           sensor_msgs/JointState pan and tilt targets (URDF: tilt + = down)
-//   speech/say                 std_msgs/String
-//   line_state                 stand_in_line_msgs/LineState  the line as the behaviour believes it
-//   (map) line_markers               visualization_msgs/MarkerArray  personal spaces of the people
-//   in
+//   speech/say                 std_msgs/String        the errand's utterances; said again, in
+//                              order, when text_to_speech comes back with some unspoken (it
+//                              died, or was not yet up)
+//   line_state                 stand_in_line_msgs/LineState  the line as the behaviour believes
+//                              it (map)
+//   line_markers               visualization_msgs/MarkerArray  personal spaces of the people in
 //                              line (ns "space"), the line as a chain from the point of service
 //                              through them to the robot (ns "chain"), the join pose (ns "join")
 //   navigation/hold_localization  std_msgs/Bool (latched) true while the robot is at the line
@@ -51,6 +52,7 @@
 #include "stand_in_line/navigation/go_to_goal.h"
 #include "stand_in_line/ros/node.h"
 #include "stand_in_line/ros/range_input.h"
+#include "stand_in_line/ros/speech_queue.h"
 #include "stand_in_line_msgs/PersonArray.h"
 #include "stand_in_line_msgs/ServersFree.h"
 
@@ -127,7 +129,8 @@ class BehaviorIo {
 
   std::optional<stand_in_line_msgs::PersonArray> people_;  // the last detection not yet used
   stand_in_line::behavior::Answer answer_ = stand_in_line::behavior::Answer::kNone;
-  int speech_pending_ = 0;
+  SpeechQueue speech_;  // sent and not yet spoken; said again when text_to_speech is back
+  void KeepSpeech();
   std::optional<cv::Mat> cup_image_;
   std::optional<stand_in_line_msgs::ServersFree> servers_free_;  // the last one, in ~map_frame
   std::optional<bool> at_line_, perceive_;

@@ -31,11 +31,11 @@
 //                             subscribes
 //   speech/answer             std_msgs/String       "yes" or "no": the answer of the person asked
 //                                                   "... in line?" (once, when they answer)
-//   servers_free              stand_in_line_msgs/ServersFree  latched, frame map: per line that
-//   feeds
-//                             several servers, its post, its servers and which are free (nobody
-//                             there or walking there); what the robot would see of the counters;
-//                             on a change and every ~people_period_s (none without such a line)
+//   servers_free              stand_in_line_msgs/ServersFree  latched, frame map: per line
+//                             that feeds several servers, its post, its servers and which are
+//                             free (nobody there or walking there); what the robot would see of
+//                             the counters; on a change and every ~people_period_s (none
+//                             without such a line)
 //   /diagnostics              "<node>: simulation" (ros/diagnostics.h): the achieved real-time
 //                             factor, WARN below 80 % of ~realtime_factor
 //   sim/cup_in_holder         std_msgs/Bool         latched; true once the attendant put the cup
