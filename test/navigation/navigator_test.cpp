@@ -230,10 +230,10 @@ TEST(Navigator, ThroughANarrowDoorwayWhoseJambsTheMapExplains) {
       << "the narrow door is as easy without the map's explanation: the test no longer tests it";
 }
 
-// The fault test's doorway (test/ros/faults.test): base control held the base while it restarted,
-// and the re-plans made meanwhile found the doorway shut by returns they took for obstacles (here
-// the jambs, with the map's explanation off). Once base control is back, nothing lies on the
-// path: the robot goes on along it rather than waiting out give_up_s for a new one.
+// Base control held the base (as while it restarts without fresh readings), and the re-plans made
+// meanwhile found the doorway shut by returns they took for obstacles (here the jambs, with the
+// map's explanation off). Once base control lets the base go, nothing lies on the path: the robot
+// goes on along it rather than waiting out give_up_s for a new one.
 TEST(Navigator, GoesOnAlongItsPathWhenTheWayClearsThoughNoNewPathIsFound) {
   const OccupancyMap map = NarrowDoor();
   const Pose2 goal{5.0, 1.5, 0.0};
