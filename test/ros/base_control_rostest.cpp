@@ -136,8 +136,10 @@ TEST_F(BaseControlTest, NanScanIsLoggedAndTheNodeStaysUp) {
 TEST_F(BaseControlTest, ItsLimitsAreTunedLiveAndABadValueIsRefused) {
   ASSERT_TRUE(log_.WaitConnected(20.0));
   // What the server shows at start is what the node loaded (base_control/max_w over the file).
+  // (The server is made last in the node's constructor: wait for it.)
   double shown = 0;
-  ASSERT_TRUE(ros::param::get(std::string(kNode) + "/max_w", shown));
+  ASSERT_TRUE(
+      SpinUntil([&] { return ros::param::get(std::string(kNode) + "/max_w", shown); }, 20.0));
   EXPECT_NEAR(shown, 0.7, 1e-9);
   EXPECT_EQ(testing::Reconfigure(kNode, "max_v", 0.12), std::optional<double>(0.12));
   Request(1.0, 0.0);
