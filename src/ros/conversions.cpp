@@ -37,13 +37,9 @@ stand_in_line_msgs::Person ToRos(const DetectedPerson& person,
   msg.pose.pose.position = msg.position;
   msg.pose.pose.orientation = YawToRos(person.facing);
   if (std::any_of(cov.begin(), cov.end(), [](double c) { return c != 0.0; })) {
-    // (x, y, yaw) sit at rows and columns 0, 1 and 5 of (x, y, z, roll, pitch, yaw).
-    constexpr int kIndex[3] = {0, 1, 5};
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) msg.pose.covariance[6 * kIndex[r] + kIndex[c]] = cov[3 * r + c];
-    }
     constexpr double kUnmeasured = 99999.0;  // spencer_tracking_msgs' variance of an unused axis
-    for (const int axis : {2, 3, 4}) msg.pose.covariance[6 * axis + axis] = kUnmeasured;
+    msg.pose.covariance = PoseCovarianceToRos(
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(cov.data()), kUnmeasured);
   }
   return msg;
 }
