@@ -53,21 +53,23 @@ BaseControlNode::BaseControlNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       sonar_rate_->Run(status);
     });
   }
+  // The fields cfg/BaseControl.cfg tunes, both ways.
+  const auto bind = [](stand_in_line::BaseControlConfig& c,
+                       stand_in_line::navigation::BaseControlOptions& o, bool to_options) {
+    BindField(c.max_v, o.max_v, to_options);
+    BindField(c.max_w, o.max_w, to_options);
+    BindField(c.clearance_m, o.clearance_m, to_options);
+    BindField(c.stop_margin_m, o.stop_margin_m, to_options);
+    BindField(c.slow_distance_m, o.slow_distance_m, to_options);
+  };
   stand_in_line::BaseControlConfig shown;
-  shown.max_v = options.base_control.max_v;
-  shown.max_w = options.base_control.max_w;
-  shown.clearance_m = options.base_control.clearance_m;
-  shown.stop_margin_m = options.base_control.stop_margin_m;
-  shown.slow_distance_m = options.base_control.slow_distance_m;
+  auto loaded = control_->Options();
+  bind(shown, loaded, false);
   reconfigure_ = std::make_unique<Reconfigure<stand_in_line::BaseControlConfig>>(
       private_nh, shown,
-      [this](const stand_in_line::BaseControlConfig& c) {
+      [this, bind](stand_in_line::BaseControlConfig c) {
         auto next = control_->Options();
-        next.max_v = c.max_v;
-        next.max_w = c.max_w;
-        next.clearance_m = c.clearance_m;
-        next.stop_margin_m = c.stop_margin_m;
-        next.slow_distance_m = c.slow_distance_m;
+        bind(c, next, true);
         control_->SetOptions(next);
       },
       "base_control: the guard's limits");

@@ -82,13 +82,7 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       std::make_unique<Navigator>(map_, options_.planner, options_.follower, options_.navigator);
   ranges_ = std::make_unique<RangeInput>(nh, sonars, base_frame_, &tf_buffer_);
   stand_in_line::NavigationConfig shown;
-  shown.max_v = options_.follower.max_v;
-  shown.max_w = options_.follower.max_w;
-  shown.goal_tolerance_m = options_.follower.goal_tolerance_m;
-  shown.goal_tolerance_rad = options_.follower.goal_tolerance_rad;
-  shown.inflation_margin_m = options_.planner.inflation_margin_m;
-  shown.clearance_band_m = options_.planner.clearance_band_m;
-  shown.clearance_weight = options_.planner.clearance_weight;
+  BindReconfigure(shown, options_, false);
   reconfigure_ = std::make_unique<Reconfigure<stand_in_line::NavigationConfig>>(
       private_nh, shown, [this](const stand_in_line::NavigationConfig& c) { ApplyReconfigure(c); },
       "navigation: speeds and clearances");
@@ -305,15 +299,20 @@ void NavigationNode::OnGoal() {
   ROS_INFO("navigation: planned %.1f m to (%.2f, %.2f, %.2f)", plan.length_m, g.x, g.y, g.yaw);
 }
 
-void NavigationNode::ApplyReconfigure(const stand_in_line::NavigationConfig& config) {
+void NavigationNode::BindReconfigure(stand_in_line::NavigationConfig& c, NavigationOptions& o,
+                                     bool to_options) {
+  BindField(c.max_v, o.follower.max_v, to_options);
+  BindField(c.max_w, o.follower.max_w, to_options);
+  BindField(c.goal_tolerance_m, o.follower.goal_tolerance_m, to_options);
+  BindField(c.goal_tolerance_rad, o.follower.goal_tolerance_rad, to_options);
+  BindField(c.inflation_margin_m, o.planner.inflation_margin_m, to_options);
+  BindField(c.clearance_band_m, o.planner.clearance_band_m, to_options);
+  BindField(c.clearance_weight, o.planner.clearance_weight, to_options);
+}
+
+void NavigationNode::ApplyReconfigure(stand_in_line::NavigationConfig config) {
   NavigationOptions next = options_;
-  next.follower.max_v = config.max_v;
-  next.follower.max_w = config.max_w;
-  next.follower.goal_tolerance_m = config.goal_tolerance_m;
-  next.follower.goal_tolerance_rad = config.goal_tolerance_rad;
-  next.planner.inflation_margin_m = config.inflation_margin_m;
-  next.planner.clearance_band_m = config.clearance_band_m;
-  next.planner.clearance_weight = config.clearance_weight;
+  BindReconfigure(config, next, true);
   next.Validate();
   auto navigator = std::make_unique<Navigator>(map_, next.planner, next.follower, next.navigator);
   options_ = next;

@@ -51,20 +51,19 @@ double MonotonicSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// The names the dynamic_reconfigure server keeps under ~ (cfg/StereoVision.cfg).
-const std::vector<std::string> kReconfigureParams = {"uniqueness_ratio",
-                                                     "texture_threshold",
-                                                     "min_correlation",
-                                                     "max_depth_m",
-                                                     "max_gap_m",
-                                                     "tolerance_m",
-                                                     "min_points",
-                                                     "min_top_height_m",
-                                                     "max_top_height_m",
-                                                     "min_slice_points",
-                                                     "stereo",
-                                                     "distance_map",
-                                                     "people"};
+// The fields cfg/StereoVision.cfg tunes, both ways (BindField).
+void BindReconfigure(stand_in_line::StereoVisionConfig& c, PerceptionOptions& o, bool to_options) {
+  BindField(c.uniqueness_ratio, o.stereo.uniqueness_ratio, to_options);
+  BindField(c.texture_threshold, o.stereo.texture_threshold, to_options);
+  BindField(c.min_correlation, o.stereo.min_correlation, to_options);
+  BindField(c.max_depth_m, o.distance_map.max_depth_m, to_options);
+  BindField(c.max_gap_m, o.smoothing.max_gap_m, to_options);
+  BindField(c.tolerance_m, o.clustering.tolerance_m, to_options);
+  BindField(c.min_points, o.clustering.min_points, to_options);
+  BindField(c.min_top_height_m, o.landmarks.min_top_height_m, to_options);
+  BindField(c.max_top_height_m, o.landmarks.max_top_height_m, to_options);
+  BindField(c.min_slice_points, o.landmarks.min_slice_points, to_options);
+}
 
 }  // namespace
 
@@ -154,7 +153,7 @@ StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_n
   depth_baseline_ = params.GetInRange("depth_baseline", depth_baseline_, 0.001, 2.0);
   const auto transport = params.Get<std::string>("image_transport", "raw");
   min_rate_hz_ = params.GetInRange("min_rate_hz", min_rate_hz_, 0.01, 1000.0);
-  params.Finish(kReconfigureParams);
+  params.Finish(ReconfigureNames<stand_in_line::StereoVisionConfig>());
   HeadLimitsFromUrdf();
   detector_ = std::make_unique<PeopleDetector>(options_, MonotonicSeconds);
 
@@ -187,26 +186,12 @@ StereoVisionNode::StereoVisionNode(ros::NodeHandle nh, ros::NodeHandle private_n
     }
   });
 
-  // The server starts from the YAML's values, so that what it shows is what is in use.
-  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<stand_in_line::StereoVisionConfig>>(
-      reconfigure_mutex_, private_nh_);
-  stand_in_line::StereoVisionConfig config;
-  config.uniqueness_ratio = options_.stereo.uniqueness_ratio;
-  config.texture_threshold = options_.stereo.texture_threshold;
-  config.min_correlation = options_.stereo.min_correlation;
-  config.max_depth_m = options_.distance_map.max_depth_m;
-  config.max_gap_m = options_.smoothing.max_gap_m;
-  config.tolerance_m = options_.clustering.tolerance_m;
-  config.min_points = options_.clustering.min_points;
-  config.min_top_height_m = options_.landmarks.min_top_height_m;
-  config.max_top_height_m = options_.landmarks.max_top_height_m;
-  config.min_slice_points = options_.landmarks.min_slice_points;
-  {
-    const boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
-    reconfigure_->updateConfig(config);
-  }
-  reconfigure_->setCallback(
-      [this](const stand_in_line::StereoVisionConfig& c, uint32_t /*level*/) { OnReconfigure(c); });
+  // The server starts from the options' values, so that what it shows is what is in use.
+  stand_in_line::StereoVisionConfig shown;
+  BindReconfigure(shown, options_, false);
+  reconfigure_ = std::make_unique<Reconfigure<stand_in_line::StereoVisionConfig>>(
+      private_nh_, shown, [this](const stand_in_line::StereoVisionConfig& c) { OnReconfigure(c); },
+      "stereo_vision: detection thresholds");
 
   image_transport_ = std::make_unique<image_transport::ImageTransport>(nh_);
   const image_transport::TransportHints hints(transport);
@@ -289,30 +274,14 @@ void StereoVisionNode::OnJoints(const sensor_msgs::JointState& joints) {
   }
 }
 
-void StereoVisionNode::OnReconfigure(const stand_in_line::StereoVisionConfig& config) {
+void StereoVisionNode::OnReconfigure(stand_in_line::StereoVisionConfig config) {
   PerceptionOptions next = options_;
-  next.stereo.uniqueness_ratio = config.uniqueness_ratio;
-  next.stereo.texture_threshold = config.texture_threshold;
-  next.stereo.min_correlation = config.min_correlation;
-  next.distance_map.max_depth_m = config.max_depth_m;
-  next.smoothing.max_gap_m = config.max_gap_m;
-  next.clustering.tolerance_m = config.tolerance_m;
-  next.clustering.min_points = config.min_points;
-  next.landmarks.min_top_height_m = config.min_top_height_m;
-  next.landmarks.max_top_height_m = config.max_top_height_m;
-  next.landmarks.min_slice_points = config.min_slice_points;
-  try {
-    next.Validate();
-    auto detector = std::make_unique<PeopleDetector>(next, MonotonicSeconds);
-    const std::lock_guard<std::mutex> lock(mutex_);
-    options_ = next;
-    detector_ = std::move(detector);
-    ROS_INFO("stereo_vision: detection thresholds updated (min_points %d, tolerance %.3f m)",
-             next.clustering.min_points, next.clustering.tolerance_m);
-  } catch (const std::exception& e) {
-    ROS_ERROR("stereo_vision: reconfiguration refused, keeping the previous thresholds: %s",
-              e.what());
-  }
+  BindReconfigure(config, next, true);
+  next.Validate();  // throws: Reconfigure refuses the change
+  auto detector = std::make_unique<PeopleDetector>(next, MonotonicSeconds);
+  const std::lock_guard<std::mutex> lock(mutex_);
+  options_ = next;
+  detector_ = std::move(detector);
 }
 
 void StereoVisionNode::OnPair(const sensor_msgs::ImageConstPtr& left,

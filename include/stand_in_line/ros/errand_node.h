@@ -215,23 +215,23 @@ ErrandNode<Action>::ErrandNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
       nh, Traits::kAction, [this](GoalHandle g) { OnGoal(std::move(g)); },
       [this](GoalHandle g) { OnCancel(std::move(g)); }, false);
   server_->start();
+  // The fields cfg/LineModel.cfg tunes, both ways.
+  const auto bind = [](stand_in_line::LineModelConfig& c, stand_in_line::social::LineOptions& o,
+                       bool to_options) {
+    BindField(c.head_tolerance_m, o.head_tolerance_m, to_options);
+    BindField(c.distance_tolerance_m, o.distance_tolerance_m, to_options);
+    BindField(c.facing_tolerance_rad, o.facing_tolerance_rad, to_options);
+    BindField(c.max_bend_rad, o.max_bend_rad, to_options);
+    BindField(c.at_service_m, o.at_service_m, to_options);
+    BindField(c.occupied_join_m, o.occupied_join_m, to_options);
+  };
   stand_in_line::LineModelConfig shown;
-  shown.head_tolerance_m = config_.line_model.head_tolerance_m;
-  shown.distance_tolerance_m = config_.line_model.distance_tolerance_m;
-  shown.facing_tolerance_rad = config_.line_model.facing_tolerance_rad;
-  shown.max_bend_rad = config_.line_model.max_bend_rad;
-  shown.at_service_m = config_.line_model.at_service_m;
-  shown.occupied_join_m = config_.line_model.occupied_join_m;
+  bind(shown, config_.line_model, false);
   reconfigure_ = std::make_unique<Reconfigure<stand_in_line::LineModelConfig>>(
       private_nh, shown,
-      [this](const stand_in_line::LineModelConfig& c) {
+      [this, bind](stand_in_line::LineModelConfig c) {
         stand_in_line::social::LineOptions next = config_.line_model;
-        next.head_tolerance_m = c.head_tolerance_m;
-        next.distance_tolerance_m = c.distance_tolerance_m;
-        next.facing_tolerance_rad = c.facing_tolerance_rad;
-        next.max_bend_rad = c.max_bend_rad;
-        next.at_service_m = c.at_service_m;
-        next.occupied_join_m = c.occupied_join_m;
+        bind(c, next, true);
         // Validates: throws, changing nothing, when bad (built before the old one goes).
         stand_in_line::social::LineModel model(config_.space, next);
         model_.emplace(std::move(model));

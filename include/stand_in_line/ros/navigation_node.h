@@ -130,7 +130,10 @@ class NavigationNode {
   void LocalizationStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
   // Puts the follower's and planner's values of `config` in use (a new navigator; an active goal
   // is re-planned). Throws OptionError, changing nothing, when they fail validation.
-  void ApplyReconfigure(const stand_in_line::NavigationConfig& config);
+  void ApplyReconfigure(stand_in_line::NavigationConfig config);
+  // The fields cfg/Navigation.cfg tunes, both ways (BindField).
+  static void BindReconfigure(stand_in_line::NavigationConfig& c,
+                              stand_in_line::navigation::NavigationOptions& o, bool to_options);
 
   stand_in_line::navigation::OccupancyMap map_;
   stand_in_line::navigation::NavigationOptions options_;

@@ -18,6 +18,19 @@
 
 namespace stand_in_line_ros {
 
+// One field between a server's Config and the node's options: into the options when
+// `to_options`, else into the Config. A node lists its fields once, in a Bind(Config&, Options&,
+// bool to_options) made of these, and uses it both ways: to show the options it loaded and to
+// take a change.
+template <typename ConfigField, typename OptionField>
+void BindField(ConfigField& config, OptionField& option, bool to_options) {
+  if (to_options) {
+    option = static_cast<OptionField>(config);
+  } else {
+    config = static_cast<ConfigField>(option);
+  }
+}
+
 // The names a Config's server keeps under ~ (for NodeParams::Finish's also_known).
 template <typename Config>
 std::vector<std::string> ReconfigureNames() {

@@ -82,7 +82,6 @@
 #include <optional>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
-#include <dynamic_reconfigure/server.h>
 #include <image_transport/image_transport.h>
 #include <image_transport/subscriber_filter.h>
 #include <message_filters/subscriber.h>
@@ -96,13 +95,13 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
-#include <boost/thread/recursive_mutex.hpp>
 
 #include "stand_in_line/StereoVisionConfig.h"
 #include "stand_in_line/control/pan_tilt.h"
 #include "stand_in_line/perception/people_detector.h"
 #include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/ros/diagnostics.h"
+#include "stand_in_line/ros/reconfigure.h"
 
 namespace stand_in_line_ros {
 
@@ -155,7 +154,9 @@ class StereoVisionNode {
   // distance map takes).
   void HeadLimitsFromUrdf();
   void OnJoints(const sensor_msgs::JointState& joints);
-  void OnReconfigure(const stand_in_line::StereoVisionConfig& config);
+  // Puts the thresholds of `config` in use (a new detector); throws OptionError, changing nothing,
+  // when they fail validation.
+  void OnReconfigure(stand_in_line::StereoVisionConfig config);
   // A frame arrived (counted for the camera's diagnostic, good or bad).
   void Arrived() { frames_rate_->tick(); }
   void Dropped(const std::string& why);
@@ -207,8 +208,7 @@ class StereoVisionNode {
   std::unique_ptr<message_filters::Synchronizer<DepthPolicy>> depth_sync_;
   message_filters::Subscriber<stereo_msgs::DisparityImage> disparity_sub_;
   std::unique_ptr<message_filters::Synchronizer<DisparityPolicy>> disparity_sync_;
-  std::unique_ptr<dynamic_reconfigure::Server<stand_in_line::StereoVisionConfig>> reconfigure_;
-  boost::recursive_mutex reconfigure_mutex_;  // dynamic_reconfigure::Server wants this type
+  std::unique_ptr<Reconfigure<stand_in_line::StereoVisionConfig>> reconfigure_;
 };
 
 }  // namespace stand_in_line_ros
