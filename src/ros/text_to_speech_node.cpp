@@ -38,12 +38,14 @@ bool HavePlaybackDevice() {
   return false;
 }
 
-// The synthesizer is built from its options first; the body reads the other parameters (and
-// marks the options read again for Finish).
 TextToSpeechNode::TextToSpeechNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : synthesizer_(LoadOptions<SpeechOptions>(NodeParams(private_nh).Options(kSpeechKeys))) {
-  NodeParams params(private_nh);
-  params.Options(kSpeechKeys);
+    : TextToSpeechNode(nh, private_nh, NodeParams(private_nh)) {}
+
+// The synthesizer (a member without a default) is built from the options first, in the
+// initializer list; the body reads the other parameters from the same `params`.
+TextToSpeechNode::TextToSpeechNode(ros::NodeHandle nh, ros::NodeHandle private_nh,
+                                   NodeParams params)
+    : synthesizer_(LoadOptions<SpeechOptions>(params.Options(kSpeechKeys))) {
   output_dir_ = params.Get<std::string>("output_dir", RosHome() + "/speech");
   const auto play = params.Get<std::string>("play", "auto");
   const auto player = params.Get<std::string>("player", "aplay -q");

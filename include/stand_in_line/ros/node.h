@@ -42,10 +42,6 @@ class NodeParams {
   template <typename T>
   T GetInRange(const std::string& key, const T& fallback, const T& lo, const T& hi);
 
-  // The file named by ~config ("" when unset): the node's core options as YAML. Throws
-  // OptionError when it is set but names no regular file (a directory, nothing).
-  std::string ConfigPath();
-
   // The node's core options, as the project's loader reads them (Options::Load(OptionReader&)).
   // Either from the parameter server: the private parameters `sections` (the top-level keys of
   // the node's YAML file, put under ~ by <rosparam command="load" file="config/X.yaml"/>), each
@@ -63,6 +59,10 @@ class NodeParams {
   const ros::NodeHandle& handle() const { return nh_; }
 
  private:
+  // The file named by ~config ("" when unset). Throws OptionError when it is set but names no
+  // regular file (a directory, nothing).
+  std::string ConfigPath();
+
   ros::NodeHandle nh_;
   std::vector<std::string> used_;
 };

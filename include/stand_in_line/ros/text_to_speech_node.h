@@ -27,6 +27,7 @@
 #include <std_msgs/String.h>
 
 #include "stand_in_line/ros/diagnostics.h"
+#include "stand_in_line/ros/node.h"
 #include "stand_in_line/speech/player.h"
 #include "stand_in_line/speech/speech_synthesizer.h"
 
@@ -40,6 +41,7 @@ class TextToSpeechNode {
   TextToSpeechNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
 
  private:
+  TextToSpeechNode(ros::NodeHandle nh, ros::NodeHandle private_nh, NodeParams params);
   void OnSay(const std_msgs::String& msg);
 
   stand_in_line::speech::SpeechSynthesizer synthesizer_;
