@@ -4,6 +4,7 @@
 // missing (the base is held) and navigation that it has no odometry, then is localized once
 // odometry comes. Run by test/ros/diagnostics.test (wall time).
 
+#include <functional>
 #include <map>
 #include <string>
 
@@ -80,6 +81,23 @@ class Diagnostics : public ::testing::Test {
     return s == nullptr ? name + ": never reported"
                         : name + ": level " + std::to_string(s->level) + " '" + s->message + "'";
   }
+  // Calls `publish` every `period` s of wall time, spinning meanwhile, until `done()` or `timeout`
+  // [s]; returns done().
+  bool PublishUntil(const std::function<void()>& publish, const std::function<bool()>& done,
+                    double period, double timeout) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+    bool ok = false;
+    while (ros::ok() && !ok && ros::WallTime::now() < end) {
+      publish();
+      ok = SpinUntil(done, period);
+    }
+    return ok;
+  }
+  // Whether `name`'s latest status has `level` and the message `message` exactly.
+  bool StatusIs(const std::string& name, int level, const std::string& message) const {
+    const DiagnosticStatus* s = Status(name);
+    return s != nullptr && s->level == level && s->message == message;
+  }
   // Publishes the sample pair now, as a camera would.
   void PublishPair() {
     const ros::Time stamp = ros::Time::now();
@@ -104,23 +122,13 @@ class Diagnostics : public ::testing::Test {
 TEST_F(Diagnostics, TheCameraGoesOkThenErrorWhenItStopsAndOffWhenNotLooking) {
   const std::string camera = "stereo_vision: camera";
   // Pairs at 2 Hz: OK once the rate window has them.
-  bool ok = false;
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(30.0);
-  while (ros::ok() && !ok && ros::WallTime::now() < end) {
-    PublishPair();
-    ok = SpinUntil(
-        [&] {
-          return Status(camera) && Status(camera)->level == DiagnosticStatus::OK &&
-                 Status(camera)->message == "images coming";
-        },
-        0.5);
-  }
-  ASSERT_TRUE(ok) << Describe(camera);
+  ASSERT_TRUE(PublishUntil([&] { PublishPair(); },
+                           [&] { return StatusIs(camera, DiagnosticStatus::OK, "images coming"); },
+                           0.5, 30.0))
+      << Describe(camera);
   // Each frame gave a people message: their rate is OK too.
   const std::string people = "stereo_vision: people";
-  EXPECT_TRUE(Status(people) && Status(people)->level == DiagnosticStatus::OK &&
-              Status(people)->message == "people messages coming")
-      << Describe(people);
+  EXPECT_TRUE(StatusIs(people, DiagnosticStatus::OK, "people messages coming")) << Describe(people);
   // The camera stops: ERROR within the 5-update window (0.5 s each) and a little more.
   EXPECT_TRUE(WaitFor(camera, DiagnosticStatus::ERROR, 10.0, "is the camera running?"))
       << Describe(camera);
@@ -141,9 +149,7 @@ TEST_F(Diagnostics, MissingRangeReadingsAndOdometryAreErrorsUntilOdometryComes) 
   EXPECT_TRUE(WaitFor(localization, DiagnosticStatus::ERROR, 10.0, "no odometry"))
       << Describe(localization);
   // Odometry at 10 Hz (the foyer's start: free floor): localized.
-  bool localized = false;
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(20.0);
-  while (ros::ok() && !localized && ros::WallTime::now() < end) {
+  const auto publish = [&] {
     nav_msgs::Odometry odom;
     odom.header.stamp = ros::Time::now();
     odom.header.frame_id = "odom";
@@ -152,13 +158,11 @@ TEST_F(Diagnostics, MissingRangeReadingsAndOdometryAreErrorsUntilOdometryComes) 
     odom.pose.pose.position.y = 4.5;
     odom.pose.pose.orientation.w = 1.0;
     odom_pub_.publish(odom);
-    localized = SpinUntil(
-        [&] {
-          return Status(localization) && Status(localization)->level != DiagnosticStatus::ERROR;
-        },
-        0.1);
-  }
-  EXPECT_TRUE(localized) << Describe(localization);
+  };
+  const auto localized = [&] {
+    return Status(localization) && Status(localization)->level != DiagnosticStatus::ERROR;
+  };
+  EXPECT_TRUE(PublishUntil(publish, localized, 0.1, 20.0)) << Describe(localization);
 }
 
 TEST_F(Diagnostics, TheLaserAndSonarRatesAreReportedAndASilentOneIsAnError) {
@@ -168,9 +172,7 @@ TEST_F(Diagnostics, TheLaserAndSonarRatesAreReportedAndASilentOneIsAnError) {
   EXPECT_TRUE(WaitFor(sonar, DiagnosticStatus::ERROR, 10.0, "sonar/0 ... sonar/23"))
       << Describe(sonar);
   // Scans at 10 Hz (their frame is not in tf here: they count as received all the same).
-  bool ok = false;
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(20.0);
-  while (ros::ok() && !ok && ros::WallTime::now() < end) {
+  const auto publish = [&] {
     sensor_msgs::LaserScan scan;
     scan.header.stamp = ros::Time::now();
     scan.header.frame_id = "laser";
@@ -180,14 +182,11 @@ TEST_F(Diagnostics, TheLaserAndSonarRatesAreReportedAndASilentOneIsAnError) {
     scan.range_max = 4.0F;
     scan.ranges.assign(11, 2.0F);
     scan_pub_.publish(scan);
-    ok = SpinUntil(
-        [&] {
-          return Status(laser) && Status(laser)->level == DiagnosticStatus::OK &&
-                 Status(laser)->message == "laser scans coming";
-        },
-        0.1);
-  }
-  EXPECT_TRUE(ok) << Describe(laser);
+  };
+  EXPECT_TRUE(PublishUntil(
+      publish, [&] { return StatusIs(laser, DiagnosticStatus::OK, "laser scans coming"); }, 0.1,
+      20.0))
+      << Describe(laser);
   // The laser stops: ERROR.
   EXPECT_TRUE(WaitFor(laser, DiagnosticStatus::ERROR, 10.0, "is the laser driver publishing"))
       << Describe(laser);
