@@ -248,6 +248,11 @@ if(CATKIN_ENABLE_TESTING)
   add_test(NAME coffee_run_bad_scenario
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/coffee_run_bad_scenario.sh
       ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  # A scenario outside the package (sil scenario generate --out DIR) runs in sim.launch.
+  add_test(NAME sim_outside_package
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/sim_outside_package.sh
+      ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR} $<TARGET_FILE:sil>)
+  set_tests_properties(sim_outside_package PROPERTIES TIMEOUT 300)
   # Sharded batches of `sil trials`: the Slurm job array on a one-node Slurm the test starts and
   # stops (munge, slurmctld, slurmd on localhost), and the GNU parallel driver on this host.
   add_test(NAME trials_slurm

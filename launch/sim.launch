@@ -23,6 +23,7 @@
        include/stand_in_line/ros/errand_node.h). -->
   <node pkg="stand_in_line" type="sim" name="sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
+    <param name="package_root" value="$(find stand_in_line)"/>
     <rosparam command="load" file="$(find stand_in_line)/config/sim.yaml"/>
     <param name="realtime_factor" value="$(arg realtime_factor)"/>
     <param name="camera_rate_hz" value="$(arg camera_rate_hz)"/>

@@ -99,19 +99,27 @@ stand_in_line_msgs::ServersFree SimServersFree(const Simulation& sim, const ros:
 SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   NodeParams params(private_nh);
   const auto scenario_path = params.Require<std::string>("scenario");
+  // A bad scenario is named as such first, wherever it lies.
+  const stand_in_line::sim::Scenario scenario = stand_in_line::sim::Scenario::Load(scenario_path);
   const auto config_path = params.Get<std::string>("config", "");
   std::optional<OptionReader> reader = params.Options(kSimSections);
-  std::string root = stand_in_line::FindPackageRoot(fs::path(scenario_path).parent_path());
+  // The package root: ~package_root, else found above the scenario, then above ~config (a
+  // scenario generated elsewhere, sil scenario generate --out /tmp/..., has none above it).
+  std::string root = params.Get<std::string>("package_root", "");
+  if (!root.empty() && !fs::is_regular_file(fs::path(root) / "package.xml")) {
+    throw OptionError(private_nh.resolveName("package_root") + ": '" + root +
+                      "' holds no package.xml");
+  }
+  if (root.empty()) root = stand_in_line::FindPackageRoot(fs::path(scenario_path).parent_path());
   if (root.empty() && !config_path.empty()) {
     root = stand_in_line::FindPackageRoot(fs::path(config_path).parent_path());
   }
   if (root.empty()) {
-    throw OptionError("no package root (a folder with package.xml) above ~scenario " +
-                      scenario_path + " or ~config");
+    throw OptionError("no package root: set ~package_root (no package.xml above ~scenario " +
+                      scenario_path + " or ~config)");
   }
   // Neither parameters nor ~config: the package's own file.
   if (!reader) reader = OptionReader::FromFile((fs::path(root) / "config/sim.yaml").string());
-  const stand_in_line::sim::Scenario scenario = stand_in_line::sim::Scenario::Load(scenario_path);
   int seed = params.Get<int>("seed", -1);
   if (seed < 0) seed = static_cast<int>(scenario.seed);
   // 0 = as fast as possible; at most 1000 times real time.

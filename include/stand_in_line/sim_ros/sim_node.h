@@ -59,11 +59,12 @@
 //                      and the server is free; else the request is logged and ignored)
 // Parameters (private; an unknown one is an error):
 //   ~scenario          scenario YAML (data/scenarios/*.yaml; required)
+//   ~package_root      the package folder: urdf/xavier.urdf, urdf/xavier_sensors.yaml,
+//                      data/personal_space.yaml and the default config/sim.yaml (default: found
+//                      above ~scenario, else above ~config; sim.launch sets it)
 //   ~simulation, ~crowd, ~base  the options (config/sim.yaml's sections, loaded with <rosparam
 //                      command="load">), read key by key; or
-//   ~config            sim YAML's path (default: the package's config/sim.yaml, found above
-//                      the scenario); the package root above it also gives urdf/xavier.urdf,
-//                      urdf/xavier_sensors.yaml and data/personal_space.yaml
+//   ~config            sim YAML's path (default: the package root's config/sim.yaml)
 //   ~seed              default (or < 0): the scenario's
 //   ~realtime_factor   sim seconds per wall second, in [0, 1000] (default 1.0; 0 = as fast as
 //                      possible)
