@@ -18,9 +18,9 @@
   <!-- The sim stands in for the robot's drivers (base, laser, sonar, bump, the stereo pair): the
        modules are robot.launch's, on the sim's time, with the scenario's site. The sim owns the
        time: it is required. The modules restart when they die (respawn, 1 s later): each starts
-       from its parameters alone (navigation from the first odometry pose), and while one is gone
-       the others stop the base (base_control: no command or stale sensors; the errand: no pose,
-       include/stand_in_line/ros/errand_node.h). -->
+       from its parameters (navigation from the estimate it saved there, carried by the odometry
+       since), and while one is gone the others stop the base (base_control: no command or stale
+       sensors; the errand: no pose, include/stand_in_line/ros/errand_node.h). -->
   <node pkg="stand_in_line" type="sim" name="sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="package_root" value="$(find stand_in_line)"/>

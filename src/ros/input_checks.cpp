@@ -1,5 +1,6 @@
 #include "stand_in_line/ros/input_checks.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -59,6 +60,35 @@ bool HeadFromJointState(const sensor_msgs::JointState& joints, const std::string
   }
   *mount = next;
   return true;
+}
+
+stand_in_line::Pose2 RespawnStart(const stand_in_line::Pose2& initial,
+                                  const std::vector<double>& saved,
+                                  const stand_in_line::Pose2& odometry, double max_carry_m,
+                                  std::string* why) {
+  why->clear();
+  if (saved.empty()) return initial;
+  if (saved.size() != 6 ||
+      !std::all_of(saved.begin(), saved.end(), [](double v) { return std::isfinite(v); })) {
+    *why = "~initial_pose_odom is not 6 finite numbers: ignored";
+    return initial;
+  }
+  // The parameter server keeps doubles to ~1e-15; anything farther is another pose.
+  constexpr double kSame = 1e-6;
+  if (std::abs(saved[0] - initial.x) > kSame || std::abs(saved[1] - initial.y) > kSame ||
+      std::abs(saved[2] - initial.yaw) > kSame) {
+    *why = "~initial_pose_odom belongs to another ~initial_pose: ignored";
+    return initial;
+  }
+  const stand_in_line::Pose2 saved_odometry{saved[3], saved[4], saved[5]};
+  const stand_in_line::Pose2 motion = stand_in_line::Relative(saved_odometry, odometry);
+  const double moved = std::hypot(motion.x, motion.y);
+  if (!(moved <= max_carry_m)) {
+    *why = "the odometry moved " + Text(moved) + " m since ~initial_pose was saved, more than " +
+           Text(max_carry_m) + " m (restarted?): starting at ~initial_pose";
+    return initial;
+  }
+  return stand_in_line::DeadReckon(initial, saved_odometry, odometry);
 }
 
 bool CheckInitialPose(const geometry_msgs::PoseWithCovarianceStamped& msg,

@@ -35,6 +35,7 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   const auto map_path = params.Get<std::string>("map", "");
   const auto site_path = params.Get<std::string>("site", "");
   const auto initial = params.Get<std::vector<double>>("initial_pose", {});
+  saved_with_odom_ = params.Get<std::vector<double>>("initial_pose_odom", {});
   const auto save_pose_period = params.GetInRange<double>("save_pose_period_s", 0.5, 0.0, 60.0);
   spread_.x() = spread_.y() = params.GetInRange<double>("initial_spread_m", 0.1, 0.0, 10.0);
   spread_.z() = params.GetInRange<double>("initial_spread_rad", 0.05, 0.0, M_PI);
@@ -126,9 +127,14 @@ NavigationNode::NavigationNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
                   stand_in_line::navigation::CellState::kFree) {
             return;
           }
-          ros::NodeHandle(private_nh)
-              .setParam("initial_pose",
-                        std::vector<double>{estimate_.x, estimate_.y, estimate_.yaw});
+          // With the odometry it belongs to, so that a respawn can carry it by the motion since.
+          ros::NodeHandle saved(private_nh);
+          saved.setParam("initial_pose",
+                         std::vector<double>{estimate_.x, estimate_.y, estimate_.yaw});
+          saved.setParam(
+              "initial_pose_odom",
+              std::vector<double>{estimate_.x, estimate_.y, estimate_.yaw, estimate_odom_.x,
+                                  estimate_odom_.y, estimate_odom_.yaw});
         });
   }
   health_ = std::make_unique<NodeDiagnostics>(nh, private_nh, "localization");
@@ -156,7 +162,7 @@ void NavigationNode::OnOdom(const nav_msgs::Odometry& odom) {
   }
   if (!have_odom_) {
     have_odom_ = true;
-    localizer_->Initialize(initial_pose_.value_or(o), spread_);
+    localizer_->Initialize(StartPose(o), spread_);
   }
   if (verdict == Verdict::kReanchor) {
     ROS_WARN(
@@ -170,6 +176,7 @@ void NavigationNode::OnOdom(const nav_msgs::Odometry& odom) {
   const stand_in_line::RangeReadings readings = ranges_->Readings();
   localizer_->Update(o, fresh ? &readings : nullptr, hold_);
   estimate_ = localizer_->Estimate();
+  estimate_odom_ = o;
 
   geometry_msgs::PoseWithCovarianceStamped pose;
   pose.header.stamp = odom.header.stamp;
@@ -188,6 +195,31 @@ void NavigationNode::OnOdom(const nav_msgs::Odometry& odom) {
       odom_frame_));
 
   StepNavigator(odom.header.stamp);
+}
+
+Pose2 NavigationNode::StartPose(const Pose2& odometry) const {
+  if (!initial_pose_) return odometry;
+  // Farther than the base drives in a respawn (a few seconds at its top speed).
+  constexpr double kMaxCarryM = 5.0;
+  std::string why;
+  const Pose2 carried = RespawnStart(*initial_pose_, saved_with_odom_, odometry, kMaxCarryM, &why);
+  if (!why.empty()) {
+    ROS_INFO("navigation: %s", why.c_str());
+    return *initial_pose_;
+  }
+  if (saved_with_odom_.empty()) return *initial_pose_;
+  if (map_.StateAt({carried.x, carried.y}) != stand_in_line::navigation::CellState::kFree) {
+    ROS_WARN(
+        "navigation: ~initial_pose carried by the odometry since it was saved is at "
+        "(%.2f, %.2f), not a free cell: starting at ~initial_pose",
+        carried.x, carried.y);
+    return *initial_pose_;
+  }
+  ROS_INFO(
+      "navigation: ~initial_pose (%.2f, %.2f, %.2f) carried by the odometry since it was "
+      "saved: starting at (%.2f, %.2f, %.2f)",
+      initial_pose_->x, initial_pose_->y, initial_pose_->yaw, carried.x, carried.y, carried.yaw);
+  return carried;
 }
 
 void NavigationNode::OnHold(const std_msgs::Bool& hold) {

@@ -1,6 +1,6 @@
 // Losing a module mid-errand (test/ros/faults.test): the coffee errand runs while the test kills
-// navigation while the robot drives to the counter through the hall, stereo_vision while it
-// stands in line, text_to_speech once the order is placed, and
+// navigation while the robot drives to the counter (in the office, near its door, and again in
+// the hall), stereo_vision while it stands in line, text_to_speech once the order is placed, and
 // base_control while it drives back, each with `rosnode kill` (coffee_run.launch respawns them
 // 1 s later). Checked: the base
 // stops within 1 s of sim time of each kill while driving (base_control's command watchdog when
@@ -123,10 +123,11 @@ TEST(Faults, LosingAModuleStopsTheBaseTheModuleReturnsAndTheErrandEnds) {
   };
 
   // Driving on `leg` with x in [from, to] m: the office and its door are at x < 5, the hall
-  // beyond, the kiosk at x = 34.9. Killed in the office near its door instead, a respawned
-  // navigation was held there in 1 of 2 runs: each re-plan found "no path from (3.05, 14.75)"
-  // and a return lay on the path ahead all the while (the navigator's own check; base control
-  // did not stop the base), until give_up_s. A known fault (issue 20), not what this test checks.
+  // beyond, the kiosk at x = 34.9. Killed near the office door, a respawned navigation used to
+  // be held there (2 of 3 runs, then 1 of 2): it started at its estimate saved up to half a
+  // second of wall time before (1 s of sim time here, 0.2 m of driving) and took the jambs'
+  // returns for obstacles on its path: "no path from (3.05, 14.75)" until give_up_s. It now
+  // carries the saved estimate by the odometry since (RespawnStart).
   const auto driving = [&](const std::string& leg, double from, double to) {
     return [&, leg, from, to] {
       return State().rfind(leg, 0) == 0 && speed > 0.1 && odom_x > from && odom_x < to;
@@ -139,6 +140,7 @@ TEST(Faults, LosingAModuleStopsTheBaseTheModuleReturnsAndTheErrandEnds) {
                          [&](const std::string& x) { return s.rfind(x, 0) == 0; });
     };
   };
+  kill_and_check("/navigation", driving("navigate_to_counter", 0.0, 5.0), true);
   kill_and_check("/navigation", driving("navigate_to_counter", 12.0, 28.0), true);
   kill_and_check("/stereo_vision", in_state({"stand_in_line"}), false);
   // The thanks after the cup must still be spoken (BehaviorIo says again what was unspoken).

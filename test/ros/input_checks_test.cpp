@@ -198,5 +198,52 @@ TEST(CheckOdometryPose, NonFinitePosesAndBadQuaternionsAreRefused) {
   EXPECT_NE(why.find("orientation"), std::string::npos) << why;
 }
 
+// The doorway fault of issue 20: a respawned navigation started at its estimate of up to half a
+// second (wall) ago while the base had driven on, and took the door's jambs for obstacles.
+TEST(RespawnStart, CarriesTheSavedEstimateByTheOdometrySinceItWasSaved) {
+  using stand_in_line::Pose2;
+  const Pose2 estimate{3.0, 14.0, M_PI / 2};  // map: facing +y
+  const Pose2 odom_then{1.0, 0.0, 0.0};       // odom: facing +x
+  // Since the save the base drove 0.4 m ahead and turned 0.1 rad left.
+  const Pose2 odom_now{1.4, 0.0, 0.1};
+  const std::vector<double> saved{estimate.x,  estimate.y,  estimate.yaw,
+                                  odom_then.x, odom_then.y, odom_then.yaw};
+  std::string why;
+  const Pose2 start = RespawnStart(estimate, saved, odom_now, 5.0, &why);
+  EXPECT_TRUE(why.empty()) << why;
+  EXPECT_NEAR(start.x, 3.0, 1e-9);  // 0.4 m ahead in the map is +y
+  EXPECT_NEAR(start.y, 14.4, 1e-9);
+  EXPECT_NEAR(start.yaw, M_PI / 2 + 0.1, 1e-9);
+  // Not moved: the estimate itself.
+  const Pose2 still = RespawnStart(estimate, saved, odom_then, 5.0, &why);
+  EXPECT_NEAR(still.y, 14.0, 1e-9);
+}
+
+TEST(RespawnStart, AnyOtherInitialPoseOrAnOdometryRestartStartsAtTheInitialPose) {
+  using stand_in_line::Pose2;
+  const Pose2 estimate{3.0, 14.0, 0.0};
+  const std::vector<double> saved{3.0, 14.0, 0.0, 1.0, 0.0, 0.0};
+  std::string why;
+  // Nothing saved: no message, the initial pose.
+  Pose2 start = RespawnStart(estimate, {}, Pose2{9.0, 9.0, 0.0}, 5.0, &why);
+  EXPECT_TRUE(why.empty());
+  EXPECT_EQ(start.x, 3.0);
+  // Someone set ~initial_pose since (a relaunch, by hand): the saved odometry is not its own.
+  start = RespawnStart(Pose2{5.0, 2.0, 0.0}, saved, Pose2{1.2, 0.0, 0.0}, 5.0, &why);
+  EXPECT_EQ(start.x, 5.0);
+  EXPECT_NE(why.find("another ~initial_pose"), std::string::npos) << why;
+  // The odometry restarted (back at its origin, 1 m from where it was) with a 0.5 m bound.
+  start = RespawnStart(estimate, saved, Pose2{0.0, 0.0, 0.0}, 0.5, &why);
+  EXPECT_EQ(start.x, 3.0);
+  EXPECT_NE(why.find("restarted"), std::string::npos) << why;
+  // Malformed: five numbers, or a NaN.
+  start = RespawnStart(estimate, {3.0, 14.0, 0.0, 1.0, 0.0}, Pose2{1.2, 0.0, 0.0}, 5.0, &why);
+  EXPECT_EQ(start.x, 3.0);
+  EXPECT_NE(why.find("6 finite numbers"), std::string::npos) << why;
+  start = RespawnStart(estimate, {3.0, 14.0, 0.0, kNan, 0.0, 0.0}, Pose2{1.2, 0.0, 0.0}, 5.0, &why);
+  EXPECT_EQ(start.x, 3.0);
+  EXPECT_FALSE(why.empty());
+}
+
 }  // namespace
 }  // namespace stand_in_line_ros

@@ -52,6 +52,19 @@ bool CheckInitialPose(const geometry_msgs::PoseWithCovarianceStamped& msg,
 bool ScanToPoints(const sensor_msgs::LaserScan& scan, const stand_in_line::Pose2& mount,
                   std::vector<Eigen::Vector2d>* points, int* nan_beams, std::string* why);
 
+// Where a respawned navigation starts. `initial` is ~initial_pose; `saved` is ~initial_pose_odom,
+// which the node writes with it: [x, y, yaw] of that estimate and [x, y, yaw] of the odometry it
+// was taken at. The estimate is up to a save period old and the base may have driven on since (at
+// 0.2 m/s and 4x real time, 0.4 m in half a second of wall time: enough to put a door's jambs
+// inside its opening), so when `saved` belongs to `initial` (nobody has set ~initial_pose since)
+// the start is the estimate dead-reckoned by the odometry's motion since. `initial` itself when
+// `saved` is empty, malformed, of another pose, or the motion is longer than `max_carry_m` (the
+// odometry restarted, or it is another run's); *why says which (empty when carried or empty).
+stand_in_line::Pose2 RespawnStart(const stand_in_line::Pose2& initial,
+                                  const std::vector<double>& saved,
+                                  const stand_in_line::Pose2& odometry, double max_carry_m,
+                                  std::string* why);
+
 // Odometry as the navigation node takes it: a finite pose with a unit quaternion (+-1e-3).
 bool CheckOdometryPose(const geometry_msgs::Pose& pose, stand_in_line::Pose2* out,
                        std::string* why);

@@ -61,7 +61,10 @@
 //                        simulator's odometry starts at the scenario's robot.start). The node
 //                        writes its estimate back to ~initial_pose every ~save_pose_period_s
 //                        (amcl's save_pose_rate), so that a respawned navigation starts where the
-//                        robot is, not at the odometry's origin
+//                        robot is, not at the odometry's origin; with it ~initial_pose_odom,
+//                        [x, y, yaw] of that estimate and of the odometry it was taken at, so
+//                        that the respawn carries the estimate by the odometry since
+//                        (RespawnStart in ros/input_checks.h; not a parameter to set by hand)
 //   ~save_pose_period_s  [s] of wall time in [0, 60] (0.5; 0: never)
 //   ~initial_spread_m, ~initial_spread_rad  the filter's initial standard deviations (0.1, 0.05)
 //   ~particle_filter, ~planner, ~follower, ~base_control, ~navigator  the options
@@ -84,6 +87,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <actionlib/server/simple_action_server.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -116,6 +120,9 @@ class NavigationNode {
 
  private:
   void OnOdom(const nav_msgs::Odometry& odom);
+  // The filter's start at the first odometry: ~initial_pose (carried by the odometry since it was
+  // saved, when the node saved it: RespawnStart), else the odometry pose itself.
+  stand_in_line::Pose2 StartPose(const stand_in_line::Pose2& odometry) const;
   void OnHold(const std_msgs::Bool& hold);
   void OnInitialPose(const geometry_msgs::PoseWithCovarianceStamped& pose);
   void OnSimpleGoal(const geometry_msgs::PoseStamped& goal);
@@ -153,8 +160,10 @@ class NavigationNode {
   ros::Time last_odom_;  // ROS time the last odometry was taken
   std::unique_ptr<NodeDiagnostics> health_;
   ros::WallTimer save_pose_timer_;
-  stand_in_line::Pose2 estimate_;  // map frame, at the last odometry
-  bool hold_ = false;              // navigation/hold_localization
+  stand_in_line::Pose2 estimate_;        // map frame, at the last odometry
+  stand_in_line::Pose2 estimate_odom_;   // the odometry pose estimate_ was taken at
+  std::vector<double> saved_with_odom_;  // ~initial_pose_odom at start-up
+  bool hold_ = false;                    // navigation/hold_localization
   bool base_blocked_ = false;
   bool active_ = false;
   stand_in_line::Pose2 goal_;  // map frame, while active_
