@@ -105,7 +105,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) {
   std::optional<OptionReader> reader = params.Options(kSimSections);
   // The package root: ~package_root, else found above the scenario, then above ~config (a
   // scenario generated elsewhere, sil scenario generate --out /tmp/..., has none above it).
-  std::string root = params.Get<std::string>("package_root", "");
+  auto root = params.Get<std::string>("package_root", "");
   if (!root.empty() && !fs::is_regular_file(fs::path(root) / "package.xml")) {
     throw OptionError(private_nh.resolveName("package_root") + ": '" + root +
                       "' holds no package.xml");
