@@ -55,7 +55,10 @@ BehaviorIo::BehaviorIo(ros::NodeHandle nh, NodeParams* params, BehaviorIoOptions
   }
 }
 
-void BehaviorIo::OnPeople(const stand_in_line_msgs::PersonArray::ConstPtr& msg) { people_ = *msg; }
+void BehaviorIo::OnPeople(const stand_in_line_msgs::PersonArray::ConstPtr& msg) {
+  people_ = *msg;
+  last_people_ = ros::Time::now();
+}
 
 void BehaviorIo::OnAnswer(const std_msgs::String& msg) {
   std::string a = msg.data;
@@ -180,6 +183,11 @@ bool BehaviorIo::Sense(const ros::Time& now, stand_in_line::behavior::StandInLin
                         ros::this_node::getName().c_str(), msg.header.stamp.toSec(),
                         map_frame_.c_str(), e.what());
     }
+  } else if (perceive_.value_or(false) &&
+             (now - std::max(perceive_since_, last_people_)).toSec() > kPeopleSilentS) {
+    ROS_WARN_THROTTLE(
+        5.0, "%s: no people message for %.1f s while looking: is stereo_vision running?",
+        ros::this_node::getName().c_str(), (now - std::max(perceive_since_, last_people_)).toSec());
   }
   return true;
 }
@@ -231,7 +239,24 @@ void BehaviorIo::SetPhase(bool hold_localization, bool perceive) {
     b.data = perceive;
     enable_pub_.publish(b);
     perceive_ = perceive;
+    if (perceive) perceive_since_ = ros::Time::now();
   }
+}
+
+std::string BehaviorIo::MissingModules(const ros::Time& now) const {
+  std::string missing;
+  if (perceive_.value_or(false)) {
+    const double silent = (now - std::max(perceive_since_, last_people_)).toSec();
+    if (silent > kPeopleSilentS) {
+      missing = "no people message for " + stand_in_line::FormatFixed(silent, 1) +
+                " s while looking: is stereo_vision running?";
+    }
+  }
+  if (speech_.Unspoken() > 0 && say_pub_.getNumSubscribers() == 0) {
+    missing += std::string(missing.empty() ? "" : "; ") +
+               "nobody takes speech/say: is text_to_speech running?";
+  }
+  return missing;
 }
 
 void BehaviorIo::PublishLine(const std::vector<DetectedPerson>& people,

@@ -63,6 +63,7 @@ class ScriptedWorld {
   bool hold_seen = false, enable_seen = false;
   // False: the pose goes silent on tf (as when navigation dies). Set from the test thread.
   std::atomic<bool> publish_pose{true};
+  std::atomic<bool> publish_people{true};  // false: as if stereo_vision were gone
   double LastV() const { return v_; }
   // servers_free, published every tick once set; the robot_server of the last line_state. The
   // callbacks run on the test's AsyncSpinner, hence the lock.
@@ -111,7 +112,7 @@ class ScriptedWorld {
         servers_pub_.publish(*servers_);
       }
     }
-    if (++ticks_ % 16 == 0) {  // a detection every 0.8 s: nobody there
+    if (++ticks_ % 16 == 0 && publish_people) {  // a detection every 0.8 s: nobody there
       stand_in_line_msgs::PersonArray people;
       people.header.stamp = t.header.stamp;
       people.header.frame_id = "base_link";
@@ -299,6 +300,22 @@ TEST_F(StandInLineNodeTest, WithoutARobotPoseTheGoalIsAbortedNamingIt) {
       << client_.getState().toString() << ": " << client_.getState().getText();
   client_.cancelGoal();
   client_.waitForResult(ros::Duration(10.0));
+}
+
+// Issue 20: with stereo_vision gone the errand ended "look: time-out after 5 s" without a word
+// of the camera node. Now the failure names it.
+TEST_F(StandInLineNodeTest, WithoutDetectionsTheGoalIsAbortedNamingStereoVision) {
+  world_.publish_people = false;
+  client_.sendGoal(Goal(world_.x + 2.0, world_.y, M_PI / 2));
+  const bool ended = client_.waitForResult(ros::Duration(120.0));
+  world_.publish_people = true;
+  ASSERT_TRUE(ended) << "the errand hangs without detections";
+  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::ABORTED)
+      << client_.getState().toString();
+  ASSERT_TRUE(client_.getResult());
+  EXPECT_NE(client_.getResult()->reason.find("while looking: is stereo_vision running?"),
+            std::string::npos)
+      << client_.getResult()->reason;
 }
 
 TEST_F(StandInLineNodeTest, NobodyInLineTakesTheHeadAndSucceeds) {

@@ -99,6 +99,14 @@ class BehaviorIo {
   void Stop();
   // navigation/hold_localization and stereo/enable (published when they change).
   void SetPhase(bool hold_localization, bool perceive);
+  // What the errand lacks from the other modules at ROS time `now`, for a failure's reason and
+  // the log: "no people message for 6.0 s while looking: is stereo_vision running?" (perceiving,
+  // and no detection for kPeopleSilentS since perception was enabled or the last one came),
+  // "nobody takes speech/say: is text_to_speech running?" (utterances unspoken); "" when none.
+  std::string MissingModules(const ros::Time& now) const;
+  // [s] stereo_vision publishes a detection per frame (the paper's 0.8 s cycle): silence this long
+  // while looking is a missing module, not a slow one.
+  static constexpr double kPeopleSilentS = 3.0;
   // line_state and line_markers from the behaviour's line (`people` ahead of the robot, from
   // the head, map frame) at `service`; robot_place: people ahead, -1 = not in line; `server`:
   // the server of a line that feeds several that the robot goes to (robot_server, -1 = none).
@@ -134,6 +142,7 @@ class BehaviorIo {
   std::optional<cv::Mat> cup_image_;
   std::optional<stand_in_line_msgs::ServersFree> servers_free_;  // the last one, in ~map_frame
   std::optional<bool> at_line_, perceive_;
+  ros::Time perceive_since_, last_people_;  // perception last enabled; the last detection came
 
   ros::Publisher cmd_pub_, pan_tilt_pub_, say_pub_, line_pub_, markers_pub_, hold_pub_, enable_pub_;
   ros::Subscriber people_sub_, answer_sub_, done_sub_, cup_sub_, servers_sub_;

@@ -333,12 +333,16 @@ void ErrandNode<Action>::Finish(bool success, const std::string& reason) {
   typename Traits::Result result;
   result.success = success;
   result.reason = reason;
+  // A failure names the module it lacked, if one is gone ("look: time-out after 5 s (no people
+  // message for 6.0 s while looking: is stereo_vision running?)").
+  const std::string missing = success ? std::string() : io_->MissingModules(ros::Time::now());
+  if (!missing.empty()) result.reason += " (" + missing + ")";
   if (success) {
-    active_->setSucceeded(result, reason);
+    active_->setSucceeded(result, result.reason);
   } else {
-    active_->setAborted(result, reason);
+    active_->setAborted(result, result.reason);
   }
-  ROS_INFO("%s: %s: %s", Traits::kNode, success ? "succeeded" : "failed", reason.c_str());
+  ROS_INFO("%s: %s: %s", Traits::kNode, success ? "succeeded" : "failed", result.reason.c_str());
   Release();
 }
 
