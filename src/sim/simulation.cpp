@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "stand_in_line/common/format.h"
 #include "stand_in_line/common/geometry.h"
 #include "stand_in_line/navigation/grid_planner.h"
 #include "stand_in_line/perception/person.h"
@@ -283,13 +284,10 @@ void Simulation::CommandPanTilt(double pan, double tilt) {
 void Simulation::Say(const std::string& text) {
   speech_end_ = time_ + Words(text) / options_.speech_words_per_s;
   const Pose2 pose = base_.TruePose();
-  if (Contains(text, "coffee") && !order_taken_ && robot_line_ && RobotPlace() == 0) {
-    if (DistanceToService(*robot_line_) <= options_.serve_distance_m) {
-      order_taken_ = true;
-      const double lo = options_.cup_delay_min_s, hi = options_.cup_delay_max_s;
-      cup_time_ =
-          speech_end_ + (hi > lo ? std::uniform_real_distribution<double>(lo, hi)(rng_) : lo);
-    }
+  if (OrdersCoffee(text) && !OrderRefusal()) {
+    order_taken_ = true;
+    const double lo = options_.cup_delay_min_s, hi = options_.cup_delay_max_s;
+    cup_time_ = speech_end_ + (hi > lo ? std::uniform_real_distribution<double>(lo, hi)(rng_) : lo);
   }
   if (Contains(text, "in line")) {
     // The nearest person in front of the robot answers whether they are in line.
@@ -348,6 +346,23 @@ void Simulation::SetRobotAtServer(std::optional<int> server) {
   }
   robot_server_ = server;
   if (robot_line_) crowds_[*robot_line_]->SetRobotAtServer(server);
+}
+
+bool Simulation::OrdersCoffee(const std::string& text) { return Contains(text, "coffee"); }
+
+std::optional<std::string> Simulation::OrderRefusal() const {
+  if (order_taken_) return std::string("already taken");
+  if (!robot_line_) return std::string("the robot is in no line");
+  if (const int ahead = RobotPlace(); ahead != 0) {
+    return std::to_string(ahead) + (ahead == 1 ? " person is" : " people are") +
+           " still ahead of the robot";
+  }
+  const double d = DistanceToService(*robot_line_);
+  if (d > options_.serve_distance_m) {
+    return "the robot is " + FormatFixed(d, 2) + " m from the point of service (served within " +
+           FormatFixed(options_.serve_distance_m, 2) + " m)";
+  }
+  return std::nullopt;
 }
 
 std::optional<std::string> Simulation::ServerRefusal(int server) const {

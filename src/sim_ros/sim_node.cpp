@@ -278,7 +278,17 @@ void SimNode::ApplyInbox() {
   if (in.pan || in.tilt) {
     sim_->CommandPanTilt(in.pan.value_or(sim_->Pan()), in.tilt.value_or(sim_->Tilt()));
   }
-  for (const std::string& text : in.said) sim_->Say(text);
+  for (const std::string& text : in.said) {
+    // Why an order went unheard, for whoever wonders why no cup comes (the attendant's rule,
+    // Simulation::OrderRefusal).
+    const std::optional<std::string> refused =
+        Simulation::OrdersCoffee(text) && !sim_->OrderTaken() ? sim_->OrderRefusal() : std::nullopt;
+    sim_->Say(text);
+    if (refused) {
+      ROS_WARN("sim: \"%s\": the attendant did not take the order: %s", text.c_str(),
+               refused->c_str());
+    }
+  }
   if (in.line_state_new && in.line_place) {
     if (*in.line_place < 0) {
       sim_->SetRobotInLine(std::nullopt, 0);

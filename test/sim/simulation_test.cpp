@@ -266,7 +266,11 @@ TEST(Simulation, AttendantPutsTheOrderedCoffeeInTheHolder) {
   options.cup_delay_min_s = options.cup_delay_max_s = 4.0;
   const auto sim = Make(Parse(spec), 1, options);
 
-  // Not in line: nobody takes the order.
+  // Not in line: nobody takes the order, and the refusal says why.
+  ASSERT_TRUE(sim->OrderRefusal());
+  EXPECT_EQ(*sim->OrderRefusal(), "the robot is in no line");
+  EXPECT_TRUE(Simulation::OrdersCoffee("One COFFEE, please."));
+  EXPECT_FALSE(Simulation::OrdersCoffee("Is this the line?"));
   sim->Say("One coffee, please.");
   EXPECT_FALSE(sim->OrderTaken());
   Advance(sim.get(), 2.0);
@@ -281,9 +285,11 @@ TEST(Simulation, AttendantPutsTheOrderedCoffeeInTheHolder) {
   detector.SetReference(empty);
   EXPECT_LT(detector.ChangedFraction(sim->RenderHolderView()), 0.01);
 
+  EXPECT_FALSE(sim->OrderRefusal()) << *sim->OrderRefusal();
   const double said = sim->Time();
   sim->Say("Could I have a coffee please?");  // 6 words: 2.4 s of speech
   EXPECT_TRUE(sim->OrderTaken());
+  EXPECT_EQ(sim->OrderRefusal().value_or(""), "already taken");
   EXPECT_TRUE(sim->Speaking());
   // The cup comes after the speech and the attendant's delay, not before.
   Advance(sim.get(), 6.0);
@@ -401,6 +407,10 @@ TEST(Simulation, TheAttendantTakesTheOrderAtAServerNotAtTheWaitSpot) {
     const auto sim = Make(FedLine(0, "[33.4, 3.5, 0.0]"));  // the robot at the post, the head
     sim->SetRobotInLine(0, 0);
     EXPECT_GT(sim->DistanceToService(0), 1.7);
+    ASSERT_TRUE(sim->OrderRefusal());
+    EXPECT_NE(sim->OrderRefusal()->find("m from the point of service (served within 0.60 m)"),
+              std::string::npos)
+        << *sim->OrderRefusal();
     sim->Say("Could I have a coffee please?");
     EXPECT_FALSE(sim->OrderTaken());
   }

@@ -122,6 +122,13 @@ class Simulation {
   // ahead", "server S while someone else was there"; nullopt when it may (it is the head and the
   // server is free). A trial ends on such a request; the ROS sim logs it.
   std::optional<std::string> ServerRefusal(int server) const;
+  // Why the attendant would not take an order for coffee said now, said as what follows "not
+  // taken:": "the robot is in no line", "K people are still ahead of the robot", "the robot is
+  // D m from the point of service (served within serve_distance_m)", "already taken"; nullopt
+  // when it would. The ROS sim logs it (a trial's judge sees the outcome).
+  std::optional<std::string> OrderRefusal() const;
+  // Whether `text` orders coffee (it says "coffee", in any case): what Say listens for.
+  static bool OrdersCoffee(const std::string& text);
 
   // Advances one control period.
   void Step();
