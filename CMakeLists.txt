@@ -177,6 +177,21 @@ if(SIL_FUZZ)
     target_compile_definitions(${name} PRIVATE SIL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   endforeach()
+elseif(CATKIN_ENABLE_TESTING)
+  # Without libFuzzer (the ordinary build): each target with fuzz/replay_main.cpp, run by ctest
+  # over its seed corpus, so that the targets keep compiling and every kept input is replayed.
+  file(GLOB SIL_FUZZ_SOURCES CONFIGURE_DEPENDS fuzz/*_fuzz.cpp)
+  foreach(src ${SIL_FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name}_replay ${src} fuzz/replay_main.cpp)
+    target_link_libraries(${name}_replay PRIVATE stand_in_line_sim)
+    target_compile_options(${name}_replay PRIVATE ${SIL_WARNINGS})
+    target_compile_definitions(${name}_replay PRIVATE SIL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    string(REGEX REPLACE "_fuzz$" "" corpus ${name})
+    add_test(NAME ${name}_replay
+      COMMAND ${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${corpus})
+    set_tests_properties(${name}_replay PROPERTIES TIMEOUT 600)
+  endforeach()
 endif()
 
 # --- benchmarks -------------------------------------------------------------------------------

@@ -14,6 +14,7 @@
 #include "stand_in_line/control/pan_tilt.h"
 #include "stand_in_line/navigation/navigator.h"
 #include "stand_in_line/perception/people_detector.h"
+#include "stand_in_line/robot/robot_config.h"
 #include "stand_in_line/sim/base_motion.h"
 #include "stand_in_line/sim/crowd.h"
 #include "stand_in_line/sim/simulation.h"
@@ -47,7 +48,7 @@ const std::vector<Loader>& Loaders() {
       [](sil::OptionReader& r) { sil::sim::SimulationOptions::Load(r); },
       [](sil::OptionReader& r) { sil::sim::CrowdOptions::Load(r); },
       [](sil::OptionReader& r) { sil::sim::BaseMotionOptions::Load(r); },
-      [](sil::OptionReader& r) { sil::sim::RobotLoopOptions::Load(r); },
+      [](sil::OptionReader& r) { sil::robot::RobotLoopOptions::Load(r); },
       [](sil::OptionReader& r) { sil::control::PanTiltOptions::Load(r); },
   };
   return loaders;
