@@ -306,14 +306,15 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
   }
   result.sonar_used = static_cast<int>(beams.size()) - result.laser_used;
 
-  // End-point distances of every beam for every particle.
+  // End-point distances of every beam for every particle (data(), not &[0]: with no beam the
+  // buffer is empty, and indexing it is undefined; UBSan found it).
   const int m = static_cast<int>(particles_.size());
   const int nb = static_cast<int>(beams.size());
   distances_.resize(static_cast<std::size_t>(m) * nb);
   for (int k = 0; k < m; ++k) {
     const Pose2& pose = particles_[k].pose;
     const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-    float* d = &distances_[static_cast<std::size_t>(k) * nb];
+    float* d = distances_.data() + static_cast<std::size_t>(k) * nb;
     for (int b = 0; b < nb; ++b) {
       d[b] =
           Field(pose.x + c * beams[b].x - s * beams[b].y, pose.y + s * beams[b].x + c * beams[b].y);
@@ -326,7 +327,7 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
   if (o.beam_skip_threshold > 0 && nb > 0 && !global_) {
     std::vector<double> support(nb, 0.0);
     for (int k = 0; k < m; ++k) {
-      const float* d = &distances_[static_cast<std::size_t>(k) * nb];
+      const float* d = distances_.data() + static_cast<std::size_t>(k) * nb;
       for (int b = 0; b < nb; ++b) {
         if (d[b] <= o.beam_skip_distance_m) support[b] += particles_[k].weight;
       }
@@ -353,7 +354,7 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
   double sum_beam_likelihood = 0.0;  // for augmented MCL: prior-weighted per-beam geometric mean
   for (int k = 0; k < m; ++k) {
     const Pose2& pose = particles_[k].pose;
-    const float* d = &distances_[static_cast<std::size_t>(k) * nb];
+    const float* d = distances_.data() + static_cast<std::size_t>(k) * nb;
     double ll = 0.0;
     for (int b = 0; b < nb; ++b) {
       if (!use[b]) continue;
