@@ -29,6 +29,9 @@ import sys
 import threading
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from soak import rss_kb  # noqa: E402  (the CLI soak's /proc reader)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FIELDS = ["run", "scenario", "seed", "exit", "wall_s", "node", "rss_start_kb", "rss_end_kb",
           "rss_max_kb", "died", "outcome"]
@@ -54,17 +57,6 @@ def nodes_of(ros_home):
         if name:
             found[name] = int(pid)
     return found
-
-
-def rss_kb(pid):
-    try:
-        with open(f"/proc/{pid}/status") as f:
-            for line in f:
-                if line.startswith("VmRSS:"):
-                    return int(line.split()[1])
-    except OSError:
-        pass
-    return None
 
 
 def run_one(args, scenario, seed, ros_home, log_path):

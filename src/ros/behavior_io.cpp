@@ -183,11 +183,10 @@ bool BehaviorIo::Sense(const ros::Time& now, stand_in_line::behavior::StandInLin
                         ros::this_node::getName().c_str(), msg.header.stamp.toSec(),
                         map_frame_.c_str(), e.what());
     }
-  } else if (perceive_.value_or(false) &&
-             (now - std::max(perceive_since_, last_people_)).toSec() > kPeopleSilentS) {
-    ROS_WARN_THROTTLE(
-        5.0, "%s: no people message for %.1f s while looking: is stereo_vision running?",
-        ros::this_node::getName().c_str(), (now - std::max(perceive_since_, last_people_)).toSec());
+  } else if (const double silent = PeopleSilentFor(now); silent > kPeopleSilentS) {
+    ROS_WARN_THROTTLE(5.0,
+                      "%s: no people message for %.1f s while looking: is stereo_vision running?",
+                      ros::this_node::getName().c_str(), silent);
   }
   return true;
 }
@@ -243,14 +242,15 @@ void BehaviorIo::SetPhase(bool hold_localization, bool perceive) {
   }
 }
 
+double BehaviorIo::PeopleSilentFor(const ros::Time& now) const {
+  return perceive_.value_or(false) ? (now - std::max(perceive_since_, last_people_)).toSec() : 0.0;
+}
+
 std::string BehaviorIo::MissingModules(const ros::Time& now) const {
   std::string missing;
-  if (perceive_.value_or(false)) {
-    const double silent = (now - std::max(perceive_since_, last_people_)).toSec();
-    if (silent > kPeopleSilentS) {
-      missing = "no people message for " + stand_in_line::FormatFixed(silent, 1) +
-                " s while looking: is stereo_vision running?";
-    }
+  if (const double silent = PeopleSilentFor(now); silent > kPeopleSilentS) {
+    missing = "no people message for " + stand_in_line::FormatFixed(silent, 1) +
+              " s while looking: is stereo_vision running?";
   }
   if (speech_.Unspoken() > 0 && say_pub_.getNumSubscribers() == 0) {
     missing += std::string(missing.empty() ? "" : "; ") +

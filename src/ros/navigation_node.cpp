@@ -199,6 +199,7 @@ void NavigationNode::OnOdom(const nav_msgs::Odometry& odom) {
 
 Pose2 NavigationNode::StartPose(const Pose2& odometry) const {
   if (!initial_pose_) return odometry;
+  if (saved_with_odom_.empty()) return *initial_pose_;
   // Farther than the base drives in a respawn (a few seconds at its top speed).
   constexpr double kMaxCarryM = 5.0;
   std::string why;
@@ -207,7 +208,6 @@ Pose2 NavigationNode::StartPose(const Pose2& odometry) const {
     ROS_INFO("navigation: %s", why.c_str());
     return *initial_pose_;
   }
-  if (saved_with_odom_.empty()) return *initial_pose_;
   if (map_.StateAt({carried.x, carried.y}) != stand_in_line::navigation::CellState::kFree) {
     ROS_WARN(
         "navigation: ~initial_pose carried by the odometry since it was saved is at "

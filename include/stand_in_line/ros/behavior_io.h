@@ -125,6 +125,9 @@ class BehaviorIo {
   void OnDone(const std_msgs::String& msg);
   void OnCupImage(const sensor_msgs::Image::ConstPtr& msg);
   void OnServersFree(const stand_in_line_msgs::ServersFree::ConstPtr& msg);
+  // [s] without a detection while perceiving (since perception was enabled or the last one
+  // came); 0 while not perceiving.
+  double PeopleSilentFor(const ros::Time& now) const;
 
   BehaviorIoOptions options_;
   std::string map_frame_;
