@@ -77,6 +77,10 @@ if(SIL_SANITIZE)
     list(APPEND SIL_SANITIZERS -gline-tables-only)
   else()
     list(APPEND SIL_SANITIZERS -g1)
+    # GCC's instrumentation makes -Wmaybe-uninitialized fire inside libstdc++ (std::regex's
+    # std::function state at -O3), which -Werror turns into a failed build; GCC documents the
+    # sanitizers' false positives. The ordinary build keeps the warning.
+    list(APPEND SIL_WARNINGS -Wno-maybe-uninitialized)
   endif()
   add_compile_options(${SIL_SANITIZERS} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

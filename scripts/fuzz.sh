@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Runs one libFuzzer target of fuzz/ (built with clang, ASan + UBSan, in build-sanitize/) for a
+# Runs one libFuzzer target of fuzz/ (built with clang, ASan + UBSan, in build-fuzz/) for a
 # given time, starting from its seed corpus fuzz/corpus/TARGET/ (read, never written) and the
-# inputs earlier runs found (build-sanitize/fuzz/corpus/TARGET/). A crash, a sanitizer report, a
-# timeout or running out of memory stops it with the input in build-sanitize/fuzz/artifacts/
-# TARGET/ and exit status 1: reproduce with `build-sanitize/devel/lib/stand_in_line/TARGET_fuzz
+# inputs earlier runs found (build-fuzz/fuzz/corpus/TARGET/). A crash, a sanitizer report, a
+# timeout or running out of memory stops it with the input in build-fuzz/fuzz/artifacts/
+# TARGET/ and exit status 1: reproduce with `build-fuzz/devel/lib/stand_in_line/TARGET_fuzz
 # FILE`. Runs at nice 19 so that other builds on the machine keep their cores.
 #
 #   bash scripts/fuzz.sh TARGET SECONDS [libFuzzer options, e.g. -jobs=2]
@@ -16,7 +16,7 @@
 # Targets: options scenario scene camera_info map people_json image (fuzz/<target>_fuzz.cpp).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
-SIL_BUILD="${SIL_ROOT}/build-sanitize"
+SIL_BUILD="${SIL_ROOT}/build-fuzz"
 targets=$(cd "${SIL_ROOT}/fuzz" && ls -- *_fuzz.cpp | sed 's/_fuzz\.cpp$//')
 
 usage() { sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
