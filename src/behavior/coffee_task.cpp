@@ -273,7 +273,9 @@ bool CoffeeTask::Navigate(const Pose2& goal, const char* what, const CoffeeTaskI
     return false;
   }
   if (in.navigation_failed) {
-    Enter(CoffeeState::kFailed, in.sensing.time, std::string(what) + ": navigation failed");
+    Enter(CoffeeState::kFailed, in.sensing.time,
+          std::string(what) + ": navigation failed" +
+              (in.navigation_failure.empty() ? "" : ": " + in.navigation_failure));
     return false;
   }
   return in.navigation_arrived;

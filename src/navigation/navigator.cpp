@@ -9,6 +9,7 @@ namespace {
 
 constexpr const char* kSection = "navigator";
 constexpr double kPathSampleStep = 0.05;  // [m] along the path when checking it for returns
+constexpr double kProgressM = 0.3;  // [m] a block met again before this much progress: the same
 
 }  // namespace
 
@@ -97,6 +98,7 @@ const Plan& Navigator::SetGoal(const Pose2& goal, bool align, const Pose2& pose,
   goal_ = goal;
   align_ = align;
   replans_ = 0;
+  replans_found_ = 0;
   resumed_at_.reset();
   seen_.clear();
   planner_.ClearObstacles();
@@ -243,13 +245,14 @@ NavigatorOutput Navigator::Step(const NavigatorInput& input) {
       if (translating && (input.base_blocked || WayBlocked(input))) {
         state_ = NavState::kBlocked;
         blocked_since_ = input.time;
-        constexpr double kProgressM = 0.3;  // [m] less than this since going on: the same block
         if (!resumed_at_ || (Xy(input.pose) - *resumed_at_).norm() >= kProgressM) {
           block_began_ = input.time;
+          replans_found_ = 0;
         }
         resumed_at_.reset();
-        out.message = input.base_blocked ? "base control stopped for an obstacle"
-                                         : "a return lies on the path ahead";
+        block_reason_ = input.base_blocked ? "base control stopped for an obstacle"
+                                           : "a return lies on the path ahead";
+        out.message = block_reason_;
         break;
       }
       out.velocity = cmd.velocity;
@@ -259,15 +262,30 @@ NavigatorOutput Navigator::Step(const NavigatorInput& input) {
       if (input.time - block_began_ >= options_.give_up_s) {
         state_ = NavState::kFailed;
         out.failed = true;
-        out.message = "blocked for " + std::to_string(options_.give_up_s) + " s without a path";
+        std::ostringstream msg;
+        msg.precision(3);
+        msg << "blocked for " << options_.give_up_s << " s ";
+        if (replans_found_ > 0) {
+          msg << "without getting " << kProgressM << " m on at (" << input.pose.x << ", "
+              << input.pose.y << "): " << replans_found_ << " new path(s) led into the same block ("
+              << block_reason_ << ")";
+        } else {
+          msg << "without a path";
+        }
+        out.message = msg.str();
         break;
       }
       const bool waited = input.time - blocked_since_ >= options_.blocked_wait_s;
       const bool retry = input.time - last_replan_ >= options_.replan_interval_s;
       if (!waited || !retry) break;
       if (Replan(input, &out)) {
+        // A new path that meets a block again before the robot got kProgressM on is the same
+        // block, as when it goes on along the old one: otherwise a base control that stops the
+        // robot where the plan sees a way (two people either side of a doorway, closer than the
+        // guard passes) re-plans the same path every replan_interval_s and never gives up.
         state_ = NavState::kFollowing;
-        resumed_at_.reset();
+        resumed_at_ = Xy(input.pose);
+        ++replans_found_;
       } else if (!input.base_blocked && !WayBlocked(input)) {
         // No way around what the robot remembers, yet nothing lies on the path ahead now.
         state_ = NavState::kFollowing;

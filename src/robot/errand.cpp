@@ -154,6 +154,7 @@ ErrandDecision Errand::Decide(const ErrandInput& in) {
   cin.order = in.order;
   cin.navigation_arrived = in.navigation_arrived;
   cin.navigation_failed = in.navigation_failed;
+  cin.navigation_failure = in.navigation_failure;
   cin.speech_done = in.speech_done;
   cin.camera = in.camera;
   behavior::CoffeeTaskOutput out = coffee_->Step(cin);

@@ -59,6 +59,7 @@ MotionOutput Motion::Step(double time, const Pose2& pose, const RangeReadings& r
     if (GoalMoved(leg_, goal)) {
       leg_ = goal;
       leg_failed_ = false;
+      leg_failure_.clear();
       const navigation::Plan& plan = navigator_.SetGoal(goal, true, pose, time);
       out.log.push_back("navigation: planned " + FormatFixed(plan.length_m, 1) + " m to (" +
                         FormatFixed(goal.x, 2) + ", " + FormatFixed(goal.y, 2) + ")" +
@@ -75,7 +76,10 @@ MotionOutput Motion::Step(double time, const Pose2& pose, const RangeReadings& r
       out.log.push_back("navigation: re-planned" + (nav.message.empty() ? "" : ": " + nav.message));
     }
     if (nav.failed || navigator_.State() == navigation::NavState::kFailed) {
-      if (!leg_failed_) out.log.push_back("navigation: failed: " + nav.message);
+      if (!leg_failed_) {
+        out.log.push_back("navigation: failed: " + nav.message);
+        leg_failure_ = nav.message.empty() ? navigator_.CurrentPlan().message : nav.message;
+      }
       leg_failed_ = true;
     }
     out.velocity = nav.velocity;

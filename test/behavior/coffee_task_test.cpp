@@ -38,6 +38,7 @@ struct Errand {
   CoffeeTask task;
   std::string broken;
   bool navigation_fails = false;
+  std::string navigation_failure;  // navigation's reason when it fails
   const Pose2 user{5.0, 5.0, 0.0};
   std::vector<CoffeeTaskOutput> out;
   std::vector<std::string> said;
@@ -74,6 +75,7 @@ struct Errand {
                                 std::abs(WrapAngle(g.yaw - world.robot.yaw)) < 0.05;
       }
       in.navigation_failed = navigation_fails && state.rfind("navigate", 0) == 0;
+      if (in.navigation_failed) in.navigation_failure = navigation_failure;
       if (std::abs(world.pan_tilt.tilt - options.cup_tilt_rad) < 1e-9) {
         const bool cup = works && order_spoken >= 0 && world.t > order_spoken + 6;
         const bool referenced =
@@ -199,6 +201,14 @@ TEST(CoffeeTask, NavigationFailureFails) {
   e.Run(100);
   ASSERT_TRUE(e.out.back().failed) << e.Trace();
   EXPECT_EQ(e.out.back().reason, "navigate_to_counter: navigation failed");
+  // Navigation's reason, when it gives one, ends the errand's.
+  Errand why;
+  why.navigation_fails = true;
+  why.navigation_failure = "blocked for 60 s without a path";
+  why.Run(100);
+  ASSERT_TRUE(why.out.back().failed) << why.Trace();
+  EXPECT_EQ(why.out.back().reason,
+            "navigate_to_counter: navigation failed: blocked for 60 s without a path");
 }
 
 TEST(CoffeeTask, ABadCameraFrameFailsWithTheReason) {

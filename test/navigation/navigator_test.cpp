@@ -257,6 +257,28 @@ TEST(Navigator, GoesOnAlongItsPathWhenTheWayClearsThoughNoNewPathIsFound) {
   EXPECT_GT(blocked.min_gap_people, 0.05);
 }
 
+// Base control stops the base where every re-plan finds a way (as between two people either side
+// of a doorway whom the plan passes and the guard does not: generated coffee site seed 42
+// re-planned the same 20.3 m path every 2.2 s for 400 s until the errand's time-out). New paths
+// into the same block are no way on: the goal fails give_up_s after the block began, naming the new
+// paths.
+TEST(Navigator, FailsWhenEveryNewPathLeadsIntoTheSameBlock) {
+  const OccupancyMap map = TwoRooms(true);
+  NavigatorOptions options;
+  options.give_up_s = 20.0;
+  const NavRun run = Navigate(map, {}, {1.0, 1.0, 0.0}, {5.0, 1.0, 0.0}, options, 200.0,
+                              Eigen::Vector2d::Zero(), 1e9);
+  EXPECT_FALSE(run.arrived);
+  ASSERT_TRUE(run.failed) << "the new paths started the give-up clock over";
+  EXPECT_LT(run.time, 25.0);
+  EXPECT_NE(run.failure.find("led into the same block (base control stopped"), std::string::npos)
+      << run.failure;
+  // Held for less than give_up_s, the robot goes on along a new path and arrives.
+  const NavRun held = Navigate(map, {}, {1.0, 1.0, 0.0}, {5.0, 1.0, 0.0}, options, 200.0,
+                               Eigen::Vector2d::Zero(), 15.0);
+  EXPECT_TRUE(held.arrived) << held.failure;
+}
+
 TEST(Navigator, SetGoalFailsForAnUnreachableGoal) {
   const OccupancyMap map = TwoRooms(false);
   Navigator nav(map, GridPlannerOptions{}, PathFollowerOptions{}, NavigatorOptions{});

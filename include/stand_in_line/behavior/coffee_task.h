@@ -65,6 +65,7 @@ struct CoffeeTaskInput {
   std::optional<Order> order;       // an order arrived this cycle (used in WaitForOrder)
   bool navigation_arrived = false;  // the navigation goal has been reached
   bool navigation_failed = false;   // navigation gave up on the goal
+  std::string navigation_failure;   // why, when known (ends the failure's reason)
   bool speech_done = false;         // the last speech request has been spoken
   cv::Mat camera;                   // a camera frame this cycle (empty = none)
 };

@@ -10,13 +10,15 @@
 //                          └─ blocked ─► kBlocked (wait blocked_wait_s)
 //                                ├─ re-plan around the seen obstacles ─► kFollowing
 //                                ├─ no new path, but the way cleared ─► kFollowing (same path)
-//                                └─ no path for give_up_s ─► kFailed
+//                                └─ no way on for give_up_s ─► kFailed
 //
 // The way has cleared when base control no longer stops the base and no return lies on the path
 // ahead. That matters when the re-plans fail for what is no longer there: obstacles remembered
 // for obstacle_memory_s (a person who has walked on), or returns marked while the robot stood
 // blocked for another reason (base control without fresh readings, e.g. while it restarts). A
-// block met again before the robot got kProgressM on is the same block: its give_up_s runs on.
+// block met again before the robot got 0.3 m on, along the same path or a new one, is the same
+// block: its give_up_s runs on (a new path into the same block is no way on: two people either
+// side of a doorway whom the plan passes and base control does not).
 //
 // Frames: the goal and the pose in the map frame, readings in base_link. No clock: every Step
 // carries the time [s]. No ROS.
@@ -42,7 +44,8 @@ struct NavigatorOptions {
   // well under 2 s at 1 m/s; a standing one does not).
   double blocked_wait_s = 2.0;
   // [s] re-plan attempts while no path exists are this far apart, and the goal fails after
-  // give_up_s of being blocked without a path (chosen: a minute of polite waiting).
+  // give_up_s of being blocked without a path, or without getting on along the new ones
+  // (chosen: a minute of polite waiting).
   double replan_interval_s = 2.0;
   double give_up_s = 60.0;
   // [m] returns within this of the base_link origin become temporary obstacles when re-planning
@@ -102,6 +105,7 @@ class Navigator {
   const Plan& CurrentPlan() const { return plan_; }
   int Replans() const { return replans_; }
   GridPlanner& Planner() { return planner_; }
+  const GridPlanner& Planner() const { return planner_; }
 
  private:
   std::vector<Eigen::Vector2d> ReadingsInMap(const NavigatorInput& input, double range) const;
@@ -117,7 +121,10 @@ class Navigator {
   Plan plan_;
   double blocked_since_ = 0;  // [s] this stop began (blocked_wait_s)
   double block_began_ = 0;    // [s] the block began (give_up_s), kept over resumes without progress
-  std::optional<Eigen::Vector2d> resumed_at_;  // where the robot went on along the same path
+  // Where the robot went on after a block (along the same path or a new one).
+  std::optional<Eigen::Vector2d> resumed_at_;
+  int replans_found_ = 0;     // new paths found since the block began
+  std::string block_reason_;  // what stopped the robot last (for the give-up message)
   double last_replan_ = -1e300;
   int replans_ = 0;
   struct Seen {

@@ -30,6 +30,7 @@ struct ErrandInput {
   std::optional<behavior::Order> order;  // an order arrived this cycle
   bool navigation_arrived = false;       // the last navigation leg reached its goal
   bool navigation_failed = false;        // ... or was given up
+  std::string navigation_failure;        // why it was given up, when known ("" otherwise)
   bool speech_done = true;               // nothing is being spoken
   cv::Mat camera;                        // a cup-holder frame this cycle (empty = none)
 };

@@ -82,6 +82,7 @@ class Motion {
 
   // The leg being driven gave up (no path for too long), until the next leg begins.
   bool LegFailed() const { return leg_failed_; }
+  const std::string& LegFailure() const { return leg_failure_; }  // the navigator's reason
   const std::optional<Pose2>& Leg() const { return leg_; }
   navigation::Navigator& navigator() { return navigator_; }
   const navigation::Navigator& navigator() const { return navigator_; }
@@ -91,6 +92,7 @@ class Motion {
   navigation::Navigator navigator_;
   std::optional<Pose2> leg_;
   bool leg_failed_ = false;
+  std::string leg_failure_;
 };
 
 }  // namespace stand_in_line::robot

@@ -69,6 +69,7 @@
 #include <ros/ros.h>
 
 #include "stand_in_line/LineModelConfig.h"
+#include "stand_in_line/common/format.h"
 #include "stand_in_line/common/option_fields.h"
 #include "stand_in_line/robot/errand.h"
 #include "stand_in_line/robot/motion.h"
@@ -165,7 +166,8 @@ class ErrandNode {
   // The goal is over: drop it and the errand, stop the base, leave the line phase.
   void Release();
   // The leg running: reached, or given up (move_base's state).
-  void LegOutcome(bool* arrived, bool* failed);
+  // `why`: move_base's text when the leg was aborted or rejected.
+  void LegOutcome(bool* arrived, bool* failed, std::string* why);
   // Sends `goal` to move_base when it is a new leg; false when no server came.
   bool SendLeg(const stand_in_line::Pose2& goal);
   void CancelLeg();
@@ -181,6 +183,7 @@ class ErrandNode {
   std::string last_feedback_, last_state_;
   std::optional<stand_in_line::Pose2> leg_;  // the move_base goal running
   bool leg_failed_ = false;
+  std::string leg_failure_;  // why the leg failed (move_base's text, or no server)
   std::optional<ros::Time> waiting_for_server_;  // since when a leg waits for move_base
   double move_base_wait_s_ = 30;
   double next_cup_frame_ = 0;  // [s] ROS time
@@ -368,6 +371,9 @@ bool ErrandNode<Action>::SendLeg(const stand_in_line::Pose2& goal) {
     }
     if ((now - *waiting_for_server_).toSec() > move_base_wait_s_) {
       ROS_ERROR("%s: no move_base action server after %.0f s", Traits::kNode, move_base_wait_s_);
+      leg_failure_ = "no move_base action server for " +
+                     stand_in_line::FormatFixed(move_base_wait_s_, 0) +
+                     " s: is navigation running?";
       waiting_for_server_.reset();
       return false;
     }
@@ -384,12 +390,13 @@ bool ErrandNode<Action>::SendLeg(const stand_in_line::Pose2& goal) {
   move_base_->sendGoal(g);
   leg_ = goal;
   leg_failed_ = false;
+  leg_failure_.clear();
   ROS_INFO("%s: move_base to (%.2f, %.2f, %.2f rad)", Traits::kNode, goal.x, goal.y, goal.yaw);
   return true;
 }
 
 template <typename Action>
-void ErrandNode<Action>::LegOutcome(bool* arrived, bool* failed) {
+void ErrandNode<Action>::LegOutcome(bool* arrived, bool* failed, std::string* why) {
   const actionlib::SimpleClientGoalState s = move_base_->getState();
   *arrived = s == actionlib::SimpleClientGoalState::SUCCEEDED;
   *failed = false;
@@ -407,10 +414,14 @@ void ErrandNode<Action>::LegOutcome(bool* arrived, bool* failed) {
   }
   if (s == actionlib::SimpleClientGoalState::ABORTED ||
       s == actionlib::SimpleClientGoalState::REJECTED) {
-    if (!leg_failed_) ROS_WARN("%s: move_base: %s", Traits::kNode, s.toString().c_str());
+    if (!leg_failed_) {
+      ROS_WARN("%s: move_base: %s: %s", Traits::kNode, s.toString().c_str(), s.getText().c_str());
+      leg_failure_ = s.getText();
+    }
     leg_failed_ = true;
   }
   *failed = leg_failed_;
+  *why = leg_failure_;
 }
 
 template <typename Action>
@@ -447,9 +458,10 @@ void ErrandNode<Action>::OnTimer(const ros::TimerEvent& /*event*/) {
     next_cup_frame_ = in.sensing.time + config_.loop.perception_period_s;
   }
   if (leg_) {
-    LegOutcome(&in.navigation_arrived, &in.navigation_failed);
+    LegOutcome(&in.navigation_arrived, &in.navigation_failed, &in.navigation_failure);
   } else if (leg_failed_) {
     in.navigation_failed = true;  // a leg that could not be sent (no move_base in time)
+    in.navigation_failure = leg_failure_;
     leg_failed_ = false;
   }
   stand_in_line::robot::ErrandDecision d;
