@@ -65,6 +65,8 @@ base_control:
   reaction_time_s: 0.2
   robot_radius_m: 0.305         # paper §4
   clearance_m: 0.15             # the laser strip sees legs: torso and head overhang them by ~9 cm (measured: contacts at 0.05)
+  map_clearance_m: 0.05         # returns within map_explained_m of the map's walls and furniture: a 0.9 m door passes
+  map_explained_m: 0.1
   stop_margin_m: 0.05
   slow_distance_m: 0.4
   approach_v: 0.05

@@ -24,6 +24,8 @@ BaseControlOptions BaseControlOptions::Load(OptionReader& reader) {
   reader.Get("reaction_time_s", &o.reaction_time_s);
   reader.Get("robot_radius_m", &o.robot_radius_m);
   reader.Get("clearance_m", &o.clearance_m);
+  reader.Get("map_clearance_m", &o.map_clearance_m);
+  reader.Get("map_explained_m", &o.map_explained_m);
   reader.Get("stop_margin_m", &o.stop_margin_m);
   reader.Get("slow_distance_m", &o.slow_distance_m);
   reader.Get("approach_v", &o.approach_v);
@@ -44,6 +46,8 @@ void BaseControlOptions::Validate() const {
   RequireInRange(reaction_time_s, 0.0, 10.0, kSection, "reaction_time_s");
   RequireInRange(robot_radius_m, 0.0, 10.0, kSection, "robot_radius_m");
   RequireInRange(clearance_m, 0.0, 10.0, kSection, "clearance_m");
+  RequireInRange(map_clearance_m, 0.0, 10.0, kSection, "map_clearance_m");
+  RequireInRange(map_explained_m, 0.0, 10.0, kSection, "map_explained_m");
   RequireInRange(stop_margin_m, 0.0, 10.0, kSection, "stop_margin_m");
   RequireInRange(slow_distance_m, 0.0, 10.0, kSection, "slow_distance_m");
   RequireInRange(approach_v, 0.0, max_v, kSection, "approach_v");
@@ -55,11 +59,10 @@ void BaseControlOptions::Validate() const {
 }
 
 double FreeTravel(const std::vector<Eigen::Vector2d>& points, double v, double w, double radius,
-                  double clearance, double horizon) {
+                  double clearance, double horizon, const std::vector<double>* clearances) {
   if (v == 0.0 || points.empty() || horizon <= 0) return std::max(0.0, horizon);
   const double direction = v > 0 ? 1.0 : -1.0;
   const double curvature = w / std::abs(v);  // [rad/m] of travel (heading change per metre)
-  const double reach = radius + clearance;
   // Gaps at the start: a point blocks only while the disc gets closer to it than it is now.
   std::vector<double> start_gap(points.size());
   for (std::size_t k = 0; k < points.size(); ++k) start_gap[k] = points[k].norm();
@@ -77,6 +80,7 @@ double FreeTravel(const std::vector<Eigen::Vector2d>& points, double v, double w
     }
     for (std::size_t k = 0; k < points.size(); ++k) {
       const double gap = (points[k] - centre).norm();
+      const double reach = radius + (clearances ? (*clearances)[k] : clearance);
       if (gap < reach && gap < start_gap[k] - 1e-9) {
         return std::max(0.0, travel - kSweepStep);
       }
@@ -106,7 +110,7 @@ double BaseControl::StoppableSpeed(double travel) const {
 
 BaseControlOutput BaseControl::Step(double time, const Velocity& command,
                                     const RangeReadings& readings, double readings_time,
-                                    bool bumped) {
+                                    bool bumped, const MapClearance& map) {
   const BaseControlOptions& o = options_;
   BaseControlOutput out;
   out.nearest_m = std::numeric_limits<double>::infinity();
@@ -118,18 +122,36 @@ BaseControlOutput BaseControl::Step(double time, const Velocity& command,
   w = std::clamp(w, -o.max_w, o.max_w);
 
   // The returns as points in base_link.
+  // The returns as points in base_link, each with the clearance it keeps: the map's walls and
+  // furniture (with a map) map_clearance_m, anything else clearance_m.
   std::vector<Eigen::Vector2d> points;
+  std::vector<double> clearances;
   points.reserve(readings.laser.size() + kSonarSamples * readings.sonar.size());
+  const double wall_clearance = std::min(o.map_clearance_m, o.clearance_m);
+  const auto explained = [&](const Eigen::Vector2d& p) {
+    return map && map(p) < o.map_explained_m;
+  };
   for (const Eigen::Vector2d& p : readings.laser) {
-    if (p.allFinite()) points.push_back(p);
+    if (!p.allFinite()) continue;
+    points.push_back(p);
+    clearances.push_back(explained(p) ? wall_clearance : o.clearance_m);
   }
   const auto valid = [&](const SonarReading& s) {
     return std::isfinite(s.range) && std::isfinite(s.bearing) && s.range < o.sonar_max_range_m;
   };
+  const auto arc = [&](const SonarReading& s, int k) {
+    return s.bearing + o.sonar_half_cone_rad * (2.0 * k / (kSonarSamples - 1) - 1.0);
+  };
   for (const SonarReading& s : readings.sonar) {
     if (!valid(s)) continue;
+    // The echo came from somewhere on its cone's arc: a wall of the map on that arc explains it
+    // (as the navigator decides), and all of the arc keeps the walls' clearance.
+    bool wall = false;
+    for (int k = 0; k < kSonarSamples && map && !wall; ++k) {
+      wall = explained({s.range * std::cos(arc(s, k)), s.range * std::sin(arc(s, k))});
+    }
     for (int k = 0; k < kSonarSamples; ++k) {
-      const double b = s.bearing + o.sonar_half_cone_rad * (2.0 * k / (kSonarSamples - 1) - 1.0);
+      const double b = arc(s, k);
       // Carving: the echo is not at bearing b if another transducer whose cone covers b heard
       // nothing that close (the ring's cones overlap: 15 deg apart, 30 deg wide).
       bool carved = false;
@@ -138,7 +160,10 @@ BaseControlOutput BaseControl::Step(double time, const Velocity& command,
           continue;
         if (!valid(other) || other.range > s.range + kCarveTolerance) carved = true;
       }
-      if (!carved) points.emplace_back(s.range * std::cos(b), s.range * std::sin(b));
+      if (!carved) {
+        points.emplace_back(s.range * std::cos(b), s.range * std::sin(b));
+        clearances.push_back(wall ? wall_clearance : o.clearance_m);
+      }
     }
   }
   for (const Eigen::Vector2d& p : points) {
@@ -160,7 +185,8 @@ BaseControlOutput BaseControl::Step(double time, const Velocity& command,
   if (v != 0.0) {
     const double horizon = StoppingDistance(o.max_v) + o.stop_margin_m + o.slow_distance_m + 0.1;
     const auto allowed = [&](double speed, double turn) {
-      out.free_travel_m = FreeTravel(points, speed, turn, o.robot_radius_m, o.clearance_m, horizon);
+      out.free_travel_m =
+          FreeTravel(points, speed, turn, o.robot_radius_m, o.clearance_m, horizon, &clearances);
       const double travel = out.free_travel_m - o.stop_margin_m;
       double limit = StoppableSpeed(travel);
       if (o.slow_distance_m > 0) {
@@ -168,17 +194,19 @@ BaseControlOutput BaseControl::Step(double time, const Velocity& command,
       }
       return std::max(0.0, limit);
     };
-    double speed = std::min(std::abs(v), allowed(v, w));
-    // Slowing at the same turn rate tightens the arc: check that arc too.
-    if (speed < std::abs(v) && speed > 0) {
-      speed = std::min(speed, allowed(std::copysign(speed, v), w));
-    }
+    const double speed = std::min(std::abs(v), allowed(v, w));
     if (speed < std::abs(v)) out.slowed = true;
     if (out.slowed && speed < o.min_v) {
-      speed = 0.0;
+      v = 0.0;  // the turn stays: turning in place sweeps nothing new
       out.blocked = true;
+    } else if (out.slowed) {
+      // Slowed along the same arc: the turn rate scales with the speed. Slowing at the same turn
+      // rate would tighten the arc into what the check was clear of: in a 1.0 m doorway the
+      // follower's small heading correction (w = 0.07 rad/s at 0.2 m/s) became, at the 0.05 m/s
+      // creep, a 0.7 m radius turn into the jamb, blocked every time (generated site seed 42).
+      w *= speed / std::abs(v);
+      v = std::copysign(speed, v);
     }
-    v = std::copysign(speed, v);
   } else {
     out.free_travel_m = std::numeric_limits<double>::infinity();
   }

@@ -115,9 +115,13 @@ void RobotLoop::Move(const RobotSensors& sensors, const MotionRequest& request,
   for (std::string& line : m.log) {
     commands->events.push_back({LoopEvent::Kind::kNavigation, std::move(line)});
   }
-  // Base control is the last guard: every command goes through it.
-  const navigation::BaseControlOutput guarded =
-      base_control_.Step(sensors.time, m.velocity, sensors.ranges, sensors.time, sensors.bumped);
+  // Base control is the last guard: every command goes through it. It tells the map's walls from
+  // people by the localization estimate, as the ROS base_control does by the map and tf.
+  const Pose2 estimate = localizer_.Estimate();
+  const navigation::GridPlanner& planner = motion_.navigator().Planner();
+  const navigation::BaseControlOutput guarded = base_control_.Step(
+      sensors.time, m.velocity, sensors.ranges, sensors.time, sensors.bumped,
+      [&](const Eigen::Vector2d& p) { return planner.MapClearance(TransformPoint(estimate, p)); });
   blocked_ = guarded.blocked;
   commands->blocked = guarded.blocked;
   commands->velocity = guarded.velocity;
@@ -131,6 +135,7 @@ RobotCommands RobotLoop::Step(const RobotSensors& sensors) {
   in.order = sensors.order;
   in.navigation_arrived = arrived_;
   in.navigation_failed = motion_.LegFailed();
+  if (in.navigation_failed) in.navigation_failure = motion_.LegFailure();
   in.speech_done = !sensors.speaking;
   if (cup_frame) in.camera = sensors.cup_holder;
   ErrandDecision d = errand_.Step(in);

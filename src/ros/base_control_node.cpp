@@ -1,10 +1,13 @@
 #include "stand_in_line/ros/base_control_node.h"
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include <std_msgs/Bool.h>
 
 #include "stand_in_line/navigation/navigator.h"  // NavigationOptions
+#include "stand_in_line/ros/conversions.h"
 #include "stand_in_line/ros/node.h"
 #include "stand_in_line/ros/option_sections.h"
 
@@ -23,6 +26,8 @@ BaseControlNode::BaseControlNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   cmd_timeout_s_ = params.GetInRange<double>("cmd_timeout_s", 0.5, 0.01, 5.0);
   const int sonars = params.GetInRange<int>("sonars", 24, 0, 64);
   const auto base_frame = params.Get<std::string>("base_frame", "base_link");
+  base_frame_ = base_frame;
+  map_frame_ = params.Get<std::string>("map_frame", "map");
   const auto min_scan_hz = params.GetInRange<double>("min_scan_rate_hz", 5.0, 0.01, 1000.0);
   const auto min_sonar_hz = params.GetInRange<double>("min_sonar_rate_hz", 1.0, 0.01, 1000.0);
   params.Finish(ReconfigureNames<stand_in_line::BaseControlConfig>());
@@ -40,6 +45,7 @@ BaseControlNode::BaseControlNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   cmd_pub_ = nh.advertise<geometry_msgs::Twist>("base/cmd_vel", 10);
   blocked_pub_ = nh.advertise<std_msgs::Bool>("base/blocked", 10);
   cmd_sub_ = nh.subscribe("cmd_vel", 10, &BaseControlNode::OnCmdVel, this);
+  map_sub_ = nh.subscribe("map", 1, &BaseControlNode::OnMap, this);
   readings_timeout_s_ = options.base_control.readings_timeout_s;
   health_ = std::make_unique<NodeDiagnostics>(nh, private_nh, "base");
   health_->Add("guard", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
@@ -90,13 +96,46 @@ void BaseControlNode::OnCmdVel(const geometry_msgs::Twist& twist) {
   have_command_ = true;
 }
 
+void BaseControlNode::OnMap(const nav_msgs::OccupancyGrid& grid) {
+  try {
+    map_ = std::make_unique<stand_in_line::navigation::GridPlanner>(
+        MapFromRos(grid), stand_in_line::navigation::GridPlannerOptions{});
+    ROS_INFO("base_control: map %u x %u at %.3f m: its walls keep %.2f m of clearance",
+             grid.info.width, grid.info.height, grid.info.resolution,
+             std::min(control_->Options().map_clearance_m, control_->Options().clearance_m));
+  } catch (const std::exception& e) {
+    ROS_WARN("base_control: map ignored (%s): every return keeps the clearance", e.what());
+    map_.reset();
+  }
+}
+
 void BaseControlNode::OnTimer(const ros::TimerEvent& event) {
   (void)event;
   const ros::Time now = ros::Time::now();  // follows /clock under use_sim_time
   stand_in_line::Velocity command;
   if (have_command_ && (now - command_time_).toSec() <= cmd_timeout_s_) command = command_;
-  const stand_in_line::navigation::BaseControlOutput out =
-      control_->Step(now.toSec(), command, ranges_->Readings(), ranges_->Time(), ranges_->Bumped());
+  // The map's walls by the localization's map -> base_frame (the latest; none: no map).
+  BaseControl::MapClearance walls;
+  if (map_) {
+    try {
+      const stand_in_line::Pose2 pose =
+          FromRos(tf_buffer_.lookupTransform(map_frame_, base_frame_, ros::Time(0)));
+      walls = [this, pose](const Eigen::Vector2d& p) {
+        return map_->MapClearance(stand_in_line::TransformPoint(pose, p));
+      };
+      if (!map_pose_ok_)
+        ROS_INFO("base_control: %s -> %s found", map_frame_.c_str(), base_frame_.c_str());
+      map_pose_ok_ = true;
+    } catch (const tf2::TransformException& e) {
+      if (map_pose_ok_) {
+        ROS_WARN("base_control: no %s -> %s (%s): every return keeps the clearance",
+                 map_frame_.c_str(), base_frame_.c_str(), e.what());
+      }
+      map_pose_ok_ = false;
+    }
+  }
+  const stand_in_line::navigation::BaseControlOutput out = control_->Step(
+      now.toSec(), command, ranges_->Readings(), ranges_->Time(), ranges_->Bumped(), walls);
   last_ = out;
   geometry_msgs::Twist twist;
   twist.linear.x = out.velocity.v;

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include <cv_bridge/cv_bridge.h>
 #include <sensor_msgs/image_encodings.h>
@@ -330,6 +331,32 @@ nav_msgs::OccupancyGrid ToRos(const stand_in_line::navigation::OccupancyMap& map
     }
   }
   return grid;
+}
+
+stand_in_line::navigation::OccupancyMap MapFromRos(const nav_msgs::OccupancyGrid& grid) {
+  using stand_in_line::navigation::CellState;
+  const std::size_t w = grid.info.width, h = grid.info.height;
+  if (grid.data.size() != w * h || w == 0 || h == 0) {
+    throw std::invalid_argument("map: " + std::to_string(grid.data.size()) + " cells for " +
+                                std::to_string(w) + " x " + std::to_string(h));
+  }
+  if (!(grid.info.resolution > 0) || !std::isfinite(grid.info.resolution)) {
+    throw std::invalid_argument("map: resolution " + std::to_string(grid.info.resolution));
+  }
+  const stand_in_line::Pose2 origin = FromRos(grid.info.origin);
+  stand_in_line::navigation::OccupancyMap map(
+      static_cast<int>(w), static_cast<int>(h), grid.info.resolution,
+      {origin.x, origin.y, origin.yaw}, CellState::kUnknown);
+  for (std::size_t j = 0; j < h; ++j) {
+    for (std::size_t i = 0; i < w; ++i) {
+      const int v = grid.data[j * w + i];
+      const CellState s = v >= 65 && v <= 100 ? CellState::kOccupied
+                          : v >= 0 && v < 20  ? CellState::kFree
+                                              : CellState::kUnknown;
+      map.Set(static_cast<int>(i), static_cast<int>(j), s);
+    }
+  }
+  return map;
 }
 
 geometry_msgs::Pose ToRos(const stand_in_line::Pose2& pose) {

@@ -90,13 +90,24 @@ struct Trace {
   double final_gap = 0;
   double final_v = 0;
   double min_v_after_start = 1e9;  // slowest speed once at full speed
+  Pose2 final_pose;
 };
+
+// [m] from a point to the nearest of `walls`' surfaces: the map's walls as the circles that
+// draw them.
+double WallClearance(const std::vector<Circle>& walls, const Eigen::Vector2d& p) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const Circle& c : walls) d = std::min(d, std::max(0.0, (p - c.centre).norm() - c.radius));
+  return d;
+}
 
 // The robot is commanded full speed straight ahead for `duration`; `people(t)` says where the
 // people are at time t. Readings are taken at each 10 Hz control step from the world 50 ms earlier
 // (sensor latency).
+// `walls`: the map base control is given (circles of the world that are the map's), if any.
 template <typename People>
-Trace Drive(BaseControl* control, People people_at, double duration, Velocity command = {0.2, 0}) {
+Trace Drive(BaseControl* control, People people_at, double duration, Velocity command = {0.2, 0},
+            const std::vector<Circle>* walls = nullptr) {
   Kinematics base;
   Trace trace;
   std::vector<std::pair<double, Pose2>> history;
@@ -108,7 +119,13 @@ Trace Drive(BaseControl* control, People people_at, double duration, Velocity co
       if (time <= sensed_at + 1e-9) sensed_pose = pose;
     }
     const RangeReadings r = Sense(people_at(sensed_at), sensed_pose);
-    out = control->Step(t, command, r, sensed_at, false).velocity;
+    BaseControl::MapClearance map;
+    if (walls) {
+      map = [&](const Eigen::Vector2d& p) {
+        return WallClearance(*walls, TransformPoint(sensed_pose, p));
+      };
+    }
+    out = control->Step(t, command, r, sensed_at, false, map).velocity;
     for (double s = 0; s < kControlDt - 1e-9; s += kPhysicsDt) {
       base.Step(out, kPhysicsDt);
       history.emplace_back(t + s + kPhysicsDt, base.pose);
@@ -118,6 +135,7 @@ Trace Drive(BaseControl* control, People people_at, double duration, Velocity co
   }
   trace.final_gap = Gap(people_at(duration), base.pose);
   trace.final_v = base.v;
+  trace.final_pose = base.pose;
   return trace;
 }
 
@@ -165,6 +183,57 @@ TEST(BaseControl, PassesBesideAPersonAtFullSpeed) {
   const Trace trace = Drive(&control, people, 15.0);
   EXPECT_GT(trace.min_v_after_start, 0.2 - 1e-9);
   EXPECT_GT(trace.min_gap, 0.14);
+}
+
+// A 0.9 m doorway (the generated sites' narrowest) 1 m ahead, its jambs 0.145 m from the rim: with
+// the 0.15 m clearance config/navigation.yaml keeps from people, the sonar cones' spread shuts
+// it; told the map, base control keeps the walls' 5 cm from the jambs and drives through. Two
+// people standing as close, on open floor the map does not explain, still shut it.
+TEST(BaseControl, DrivesThroughANarrowDoorwayItsMapExplains) {
+  std::vector<Circle> wall;  // the jambs (x in [1.0, 1.3]) and the wall's faces, from 5 cm discs
+  for (double x = 1.0; x <= 1.3 + 1e-9; x += 0.05) {
+    for (double side : {-1.0, 1.0}) wall.push_back({{x, side * 0.5}, 0.05});
+  }
+  for (double y = 0.55; y <= 2.0 + 1e-9; y += 0.05) {
+    for (double side : {-1.0, 1.0}) wall.push_back({{1.0, side * y}, 0.05});
+  }
+  BaseControlOptions options;
+  options.clearance_m = 0.15;
+  const auto world = [&](double) { return wall; };
+  BaseControl blind(options);
+  const Trace shut = Drive(&blind, world, 20.0);
+  EXPECT_LT(shut.final_pose.x, 1.0) << "the doorway is open without the map: not tested";
+  BaseControl told(options);
+  const Trace through = Drive(&told, world, 20.0, {0.2, 0.0}, &wall);
+  EXPECT_GT(through.final_pose.x, 2.5);
+  EXPECT_GT(through.min_gap, 0.1);  // 0.145 m to the jambs' discs
+  // People are not the map's: the same gap between two of them stays shut.
+  const std::vector<Circle> pair = {{{1.15, 0.45 + kPersonRadius}, kPersonRadius},
+                                    {{1.15, -0.45 - kPersonRadius}, kPersonRadius}};
+  const std::vector<Circle> open_floor;  // the map: nothing there
+  BaseControl among(options);
+  const Trace people = Drive(
+      &among, [&](double) { return pair; }, 20.0, {0.2, 0.0}, &open_floor);
+  EXPECT_LT(people.final_pose.x, 1.15);  // never level with them
+  EXPECT_GT(people.min_gap, 0.1);
+}
+
+// Slowed for something ahead, the base keeps to the commanded arc: the turn rate scales with the
+// speed (at the full turn rate the arc would tighten into the jamb of a doorway).
+TEST(BaseControl, SlowedKeepsTheCommandedArc) {
+  BaseControl control{BaseControlOptions{}};
+  const RangeReadings r = Sense({{{1.0, 0.0}, kPersonRadius}}, {});
+  const BaseControlOutput out = control.Step(0.0, {0.2, 0.1}, r, 0.0, false);
+  ASSERT_TRUE(out.slowed);
+  ASSERT_FALSE(out.blocked);
+  EXPECT_LT(out.velocity.v, 0.2);
+  EXPECT_NEAR(out.velocity.w / out.velocity.v, 0.1 / 0.2, 1e-9);
+  // Stopped, it may still turn in place at the rate asked.
+  const RangeReadings close = Sense({{{0.6, 0.0}, kPersonRadius}}, {});
+  const BaseControlOutput stopped = control.Step(0.1, {0.2, 0.1}, close, 0.1, false);
+  ASSERT_TRUE(stopped.blocked);
+  EXPECT_EQ(stopped.velocity.v, 0.0);
+  EXPECT_DOUBLE_EQ(stopped.velocity.w, 0.1);
 }
 
 TEST(BaseControl, ClipsOverLimitCommands) {

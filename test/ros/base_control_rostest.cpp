@@ -1,8 +1,10 @@
 // Node-interface test of base_control: a request over the speed limits comes out
 // clipped on base/cmd_vel, a return close ahead stops the translation (base/blocked), a request
 // that stops coming times out to a stop, and a scan with NaN ranges is logged and the node stays
-// up. Run by test/ros/base_control.test; config/navigation.yaml: max_v 0.20 m/s, max_w 0.8 rad/s,
-// radius 0.305 m, clearance 0.15 m. The laser sits 0.30 m ahead of base_link (urdf/xavier.urdf).
+// up; given the map (latched on map) and map -> base_link, a return on the map's wall keeps the
+// walls' 5 cm, not people's 0.15 m. Run by test/ros/base_control.test; config/navigation.yaml:
+// max_v 0.20 m/s, max_w 0.8 rad/s, radius 0.305 m, clearance 0.15 m. The laser sits 0.30 m ahead of
+// base_link (urdf/xavier.urdf).
 
 #include <cmath>
 #include <limits>
@@ -10,12 +12,15 @@
 #include <string>
 #include <vector>
 
+#include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/Range.h>
 #include <std_msgs/Bool.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 
 #include "rostest_util.h"
 
@@ -152,6 +157,42 @@ TEST_F(BaseControlTest, ItsLimitsAreTunedLiveAndABadValueIsRefused) {
   EXPECT_TRUE(OutputIs(0.12, 0.0, 10.0));
   EXPECT_EQ(testing::Reconfigure(kNode, "max_v", 0.2), std::optional<double>(0.2));
   EXPECT_TRUE(OutputIs(0.2, 0.0, 10.0));
+}
+
+// Last (it leaves the map and its transform up): a return 0.135 m ahead of the rim stops the base
+// (inside the 0.15 m clearance); once the map puts a wall there, and tf says where base_link is on
+// it, the base creeps on (5 cm from the wall, less the stop margin, leaves room to move).
+TEST_F(BaseControlTest, AReturnOnTheMapsWallKeepsTheWallsClearance) {
+  ASSERT_TRUE(log_.WaitConnected(20.0));
+  Request(0.2, 0.0);
+  scan_range_ = 0.14F;  // 0.3 + 0.14 = 0.44 m ahead of base_link
+  EXPECT_TRUE(OutputIs(0.0, 0.0, 10.0)) << "not stopped: " << (out_ ? out_->linear.x : NAN);
+  // A 2 m x 2 m map round base_link with a wall across x in [0.45, 0.5].
+  nav_msgs::OccupancyGrid map;
+  map.header.frame_id = "map";
+  map.header.stamp = ros::Time::now();
+  map.info.resolution = 0.05F;
+  map.info.width = 40;
+  map.info.height = 40;
+  map.info.origin.position.x = -1.0;
+  map.info.origin.position.y = -1.0;
+  map.info.origin.orientation.w = 1.0;
+  map.data.assign(40 * 40, 0);
+  for (int j = 0; j < 40; ++j) map.data[j * 40 + 29] = 100;
+  ros::Publisher map_pub = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+  map_pub.publish(map);
+  tf2_ros::StaticTransformBroadcaster tf;
+  geometry_msgs::TransformStamped at;
+  at.header.stamp = ros::Time::now();
+  at.header.frame_id = "map";
+  at.child_frame_id = "base_link";
+  at.transform.rotation.w = 1.0;
+  tf.sendTransform(at);
+  EXPECT_TRUE(SpinUntil([&] { return out_ && out_->linear.x > 0.0; }, 20.0))
+      << "the map's wall still stops the base: " << (out_ ? out_->linear.x : NAN);
+  EXPECT_LE(out_ ? out_->linear.x : 1.0, 0.05 + 1e-9);  // a creep, not full speed
+  EXPECT_TRUE(SpinUntil(
+      [&] { return log_.Count(kNode, rosgraph_msgs::Log::INFO, "map 40 x 40") > 0; }, 10.0));
 }
 
 }  // namespace

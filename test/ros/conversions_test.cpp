@@ -274,6 +274,33 @@ TEST(MapConversion, CellsAndGeometryAsMapServer) {
   EXPECT_EQ(grid.data[2 * 4 + 3], -1);
   EXPECT_EQ(grid.data[0], 0);
   EXPECT_EQ(std::count(grid.data.begin(), grid.data.end(), 0), 10);
+  // And back (base_control's map): the same cells and geometry.
+  const stand_in_line::navigation::OccupancyMap back = MapFromRos(grid);
+  ASSERT_EQ(back.Width(), 4);
+  ASSERT_EQ(back.Height(), 3);
+  EXPECT_DOUBLE_EQ(back.Resolution(), static_cast<double>(0.05F));
+  EXPECT_NEAR(back.Origin().z(), 0.3, 1e-12);
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(back.State(i, j), map.State(i, j)) << i << ", " << j;
+  }
+  // Probabilities between the thresholds, or beyond 100, are unknown; 19 is free, 65 occupied.
+  nav_msgs::OccupancyGrid graded = grid;
+  graded.data[0] = 19;
+  graded.data[1] = 65;
+  graded.data[2] = 50;
+  graded.data[3] = 101;
+  const stand_in_line::navigation::OccupancyMap g = MapFromRos(graded);
+  EXPECT_EQ(g.State(0, 0), CellState::kFree);
+  EXPECT_EQ(g.State(1, 0), CellState::kOccupied);
+  EXPECT_EQ(g.State(2, 0), CellState::kUnknown);
+  EXPECT_EQ(g.State(3, 0), CellState::kUnknown);
+  // Data that does not fill the grid, or no resolution, is refused.
+  nav_msgs::OccupancyGrid short_data = grid;
+  short_data.data.pop_back();
+  EXPECT_THROW(MapFromRos(short_data), std::invalid_argument);
+  nav_msgs::OccupancyGrid flat = grid;
+  flat.info.resolution = 0.0F;
+  EXPECT_THROW(MapFromRos(flat), std::invalid_argument);
 }
 
 TEST(PoseConversion, RoundTripAndYawOnly) {

@@ -10,9 +10,10 @@
 //     find the free travel before it would come within clearance_m of a sonar or laser return;
 //     limit the speed so that the base, reacting after reaction_time_s and braking at decel_v,
 //     stops stop_margin_m short of that point, and ramp it down linearly over slow_distance_m so
-//     the approach is gentle. Returns the base is already moving away from do not block, so the
-//     base may back away from something close (if nothing is behind) and turn in place (a round
-//     synchronous-drive base sweeps nothing new when it turns in place).
+//     the approach is gentle. A slowed base keeps to the commanded arc (the turn rate scales
+//     with the speed); a blocked one may still turn in place. Returns the base is already moving
+//     away from do not block, so the base may back away from something close (if nothing is behind)
+//     and turn in place (a round synchronous-drive base sweeps nothing new when it turns in place).
 //  4. stale readings: without a reading newer than readings_timeout_s, no translation.
 //
 // With the defaults, at top speed the base needs 0.2 m/s * 0.2 s + (0.2 m/s)^2 / (2 * 0.5 m/s^2)
@@ -21,6 +22,11 @@
 //
 // Frames: readings in base_link (RangeReadings), commands in base_link [m/s, rad/s].
 // A pure function of its inputs and a little state (the bump hold). No clock, no ROS.
+
+#include <functional>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "stand_in_line/common/geometry.h"
 #include "stand_in_line/common/options.h"
@@ -41,6 +47,16 @@ struct BaseControlOptions {
   // corridor swept on each side is radius + clearance). Chosen: 5 cm passes a 1.4 m doorway with
   // the planner's 0.1 m margin, yet keeps a hand's width to a person beside the path.
   double clearance_m = 0.05;
+  // [m] the clearance to returns the map explains (within map_explained_m of its walls and
+  // furniture, when Step is given the map), which do not overhang what the laser and sonar see
+  // as people's torsos overhang their legs: config/navigation.yaml keeps 0.15 m from people, and
+  // that left no way between the jambs of a 0.9-1.0 m door with the sonar cones' spread. Chosen:
+  // the 5 cm of clearance_m's default; never more than clearance_m is used.
+  double map_clearance_m = 0.05;
+  // [m] a return this close to the map's walls or furniture is theirs. Chosen smaller than the
+  // navigator's map_explained_m (0.2): someone standing against a wall keeps the full clearance
+  // unless their legs are within a localization error of it.
+  double map_explained_m = 0.1;
   // [m] the base stops this much before the blocking point (so its rim ends >= clearance +
   // margin = 0.1 m from a person straight ahead). Chosen with the stand-in-line behaviour's counter
   // stop (0.55 m from base_link, i.e. 0.245 m from the rim) in mind: the approach must get there.
@@ -79,10 +95,15 @@ class BaseControl {
  public:
   explicit BaseControl(BaseControlOptions options);
 
+  // [m] from a point (base_link) to the nearest wall or piece of furniture of the map, as the
+  // robot's localization places it; empty: no map (every return keeps clearance_m).
+  using MapClearance = std::function<double(const Eigen::Vector2d&)>;
+
   // `time` [s] now; `command` from any module; `readings` (base_link) taken at `readings_time`
-  // [s]; `bumped`: a bump panel is in contact now.
+  // [s]; `bumped`: a bump panel is in contact now; `map`: how far each return lies from the
+  // map's walls (those within map_explained_m keep map_clearance_m).
   BaseControlOutput Step(double time, const Velocity& command, const RangeReadings& readings,
-                         double readings_time, bool bumped);
+                         double readings_time, bool bumped, const MapClearance& map = {});
 
   // [m/s] the fastest speed that still stops within `travel` [m] (reaction then braking).
   double StoppableSpeed(double travel) const;
@@ -101,9 +122,11 @@ class BaseControl {
 
 // [m] free travel along the arc of (v, w) [m/s, rad/s] (direction from the sign of v) before a
 // disc of `radius` [m] centred on base_link comes within `clearance` [m] of any of `points`
-// (base_link), looked at up to `horizon` [m] (returned when nothing blocks). Points the disc
-// moves away from do not block. v == 0 gives `horizon` (turning in place sweeps nothing).
+// (base_link; `clearances`, when given, one per point instead), looked at up to `horizon` [m]
+// (returned when nothing blocks). Points the disc moves away from do not block. v == 0 gives
+// `horizon` (turning in place sweeps nothing).
 double FreeTravel(const std::vector<Eigen::Vector2d>& points, double v, double w, double radius,
-                  double clearance, double horizon);
+                  double clearance, double horizon,
+                  const std::vector<double>* clearances = nullptr);
 
 }  // namespace stand_in_line::navigation

@@ -9,6 +9,10 @@
 //                  [rad/s], base_link); a non-finite one is logged and ignored; none newer than
 //                  ~cmd_timeout_s means stop
 //   scan, sonar/<i>, bump                the range sensors (range_input.h; mounts from tf)
+//   map            nav_msgs/OccupancyGrid  (latched, from navigation) with tf ~map_frame ->
+//                  ~base_frame: returns within map_explained_m of the map's walls and furniture
+//                  keep map_clearance_m, not clearance_m (a 0.9 m door passes; people keep the
+//                  wider one). Without a map or that transform every return keeps clearance_m.
 // Publishes (at ~rate_hz):
 //   base/cmd_vel   geometry_msgs/Twist   the guarded command: clipped to the limits, slowed or
 //                  stopped before obstacles (only linear.x and angular.z are set)
@@ -30,6 +34,7 @@
 //                  ~sonars times this (default 1; no status with ~sonars 0)
 // A parameter out of its range is refused (one FATAL line naming it, exit 1).
 //   ~base_frame    (default "base_link")
+//   ~map_frame     the map's frame (default "map")
 
 #include <string>
 
@@ -37,10 +42,12 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <geometry_msgs/Twist.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 
 #include "stand_in_line/BaseControlConfig.h"
 #include "stand_in_line/navigation/base_control.h"
+#include "stand_in_line/navigation/grid_planner.h"
 #include "stand_in_line/ros/diagnostics.h"
 #include "stand_in_line/ros/range_input.h"
 #include "stand_in_line/ros/reconfigure.h"
@@ -53,6 +60,7 @@ class BaseControlNode {
 
  private:
   void OnCmdVel(const geometry_msgs::Twist& twist);
+  void OnMap(const nav_msgs::OccupancyGrid& grid);
   void OnTimer(const ros::TimerEvent& event);
 
   tf2_ros::Buffer tf_buffer_;
@@ -71,7 +79,10 @@ class BaseControlNode {
   double readings_timeout_s_ = 0.5;
   void GuardStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
   std::unique_ptr<NodeDiagnostics> health_;
-  ros::Subscriber cmd_sub_;
+  ros::Subscriber cmd_sub_, map_sub_;
+  std::string base_frame_, map_frame_;
+  std::unique_ptr<stand_in_line::navigation::GridPlanner> map_;  // the walls' distance field
+  bool map_pose_ok_ = true;  // the last cycle found map -> base_frame (for logging changes)
   ros::Timer timer_;
 };
 

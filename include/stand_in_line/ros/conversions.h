@@ -107,6 +107,10 @@ DisparityInput DisparityFromRos(const stereo_msgs::DisparityImage& disparity,
 // grid's j = 0), the metadata's resolution and origin (x, y, yaw).
 nav_msgs::OccupancyGrid ToRos(const stand_in_line::navigation::OccupancyMap& map,
                               const std_msgs::Header& header);
+// And back: -1 unknown, [0, 19] free, [65, 100] occupied (map_server's default thresholds), any
+// other value unknown. Throws std::invalid_argument when the data does not fill width x height
+// or the resolution is not positive and finite.
+stand_in_line::navigation::OccupancyMap MapFromRos(const nav_msgs::OccupancyGrid& grid);
 
 // A planar pose [m, m, rad] as a geometry_msgs/Pose (z = 0, yaw about +z) and back (the yaw of
 // the quaternion; roll and pitch are dropped).
