@@ -194,19 +194,19 @@ BaseControlOutput BaseControl::Step(double time, const Velocity& command,
       }
       return std::max(0.0, limit);
     };
-    const double speed = std::min(std::abs(v), allowed(v, w));
+    double speed = std::min(std::abs(v), allowed(v, w));
+    // Slowing at the same turn rate tightens the arc: check that arc too. (Keeping the arc
+    // instead, the turn rate scaled with the speed, was tried: on generated coffee seeds 1-40 it
+    // delivered 16 against 18 and touched someone in 11 runs against 8.)
+    if (speed < std::abs(v) && speed > 0) {
+      speed = std::min(speed, allowed(std::copysign(speed, v), w));
+    }
     if (speed < std::abs(v)) out.slowed = true;
     if (out.slowed && speed < o.min_v) {
-      v = 0.0;  // the turn stays: turning in place sweeps nothing new
+      speed = 0.0;
       out.blocked = true;
-    } else if (out.slowed) {
-      // Slowed along the same arc: the turn rate scales with the speed. Slowing at the same turn
-      // rate would tighten the arc into what the check was clear of: in a 1.0 m doorway the
-      // follower's small heading correction (w = 0.07 rad/s at 0.2 m/s) became, at the 0.05 m/s
-      // creep, a 0.7 m radius turn into the jamb, blocked every time (generated site seed 42).
-      w *= speed / std::abs(v);
-      v = std::copysign(speed, v);
     }
+    v = std::copysign(speed, v);
   } else {
     out.free_travel_m = std::numeric_limits<double>::infinity();
   }

@@ -218,24 +218,6 @@ TEST(BaseControl, DrivesThroughANarrowDoorwayItsMapExplains) {
   EXPECT_GT(people.min_gap, 0.1);
 }
 
-// Slowed for something ahead, the base keeps to the commanded arc: the turn rate scales with the
-// speed (at the full turn rate the arc would tighten into the jamb of a doorway).
-TEST(BaseControl, SlowedKeepsTheCommandedArc) {
-  BaseControl control{BaseControlOptions{}};
-  const RangeReadings r = Sense({{{1.0, 0.0}, kPersonRadius}}, {});
-  const BaseControlOutput out = control.Step(0.0, {0.2, 0.1}, r, 0.0, false);
-  ASSERT_TRUE(out.slowed);
-  ASSERT_FALSE(out.blocked);
-  EXPECT_LT(out.velocity.v, 0.2);
-  EXPECT_NEAR(out.velocity.w / out.velocity.v, 0.1 / 0.2, 1e-9);
-  // Stopped, it may still turn in place at the rate asked.
-  const RangeReadings close = Sense({{{0.6, 0.0}, kPersonRadius}}, {});
-  const BaseControlOutput stopped = control.Step(0.1, {0.2, 0.1}, close, 0.1, false);
-  ASSERT_TRUE(stopped.blocked);
-  EXPECT_EQ(stopped.velocity.v, 0.0);
-  EXPECT_DOUBLE_EQ(stopped.velocity.w, 0.1);
-}
-
 TEST(BaseControl, ClipsOverLimitCommands) {
   BaseControl control{BaseControlOptions{}};
   const RangeReadings nothing = Sense({}, {});
