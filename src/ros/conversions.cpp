@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -349,7 +350,7 @@ stand_in_line::navigation::OccupancyMap MapFromRos(const nav_msgs::OccupancyGrid
       {origin.x, origin.y, origin.yaw}, CellState::kUnknown);
   for (std::size_t j = 0; j < h; ++j) {
     for (std::size_t i = 0; i < w; ++i) {
-      const int v = grid.data[j * w + i];
+      const std::int8_t v = grid.data[j * w + i];  // -1 unknown, else a probability in percent
       const CellState s = v >= 65 && v <= 100 ? CellState::kOccupied
                           : v >= 0 && v < 20  ? CellState::kFree
                                               : CellState::kUnknown;
