@@ -10,9 +10,9 @@
 //     find the free travel before it would come within clearance_m of a sonar or laser return;
 //     limit the speed so that the base, reacting after reaction_time_s and braking at decel_v,
 //     stops stop_margin_m short of that point, and ramp it down linearly over slow_distance_m so
-//     the approach is gentle. Returns the base is already moving
-//     away from do not block, so the base may back away from something close (if nothing is behind)
-//     and turn in place (a round synchronous-drive base sweeps nothing new when it turns in place).
+//     the approach is gentle. Returns the base is already moving away from do not block, so the
+//     base may back away from something close (if nothing is behind) and turn in place (a round
+//     synchronous-drive base sweeps nothing new when it turns in place).
 //  4. stale readings: without a reading newer than readings_timeout_s, no translation.
 //
 // With the defaults, at top speed the base needs 0.2 m/s * 0.2 s + (0.2 m/s)^2 / (2 * 0.5 m/s^2)
