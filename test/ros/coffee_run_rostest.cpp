@@ -58,25 +58,25 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
   stand_in_line_msgs::BuyCoffeeGoal goal;
   goal.deliver_to.header.frame_id = "map";
   goal.deliver_to.pose = stand_in_line_ros::ToRos(place);
-  std::set<int> steps;
-  std::string log;
-  // stereo/enable as it changes, with the errand's state at the time.
+  const stand_in_line_ros::testing::FeedbackLog<stand_in_line_msgs::BuyCoffeeFeedback> feedback;
+  const auto Log = [&feedback] {
+    return feedback.Text([](const stand_in_line_msgs::BuyCoffeeFeedback& f) {
+      return "step " + std::to_string(f.step) + " " + f.state + ": " + f.detail;
+    });
+  };
+  // stereo/enable as it changes, with the errand's state at the time (its own: "stand_in_line",
+  // not "stand_in_line/look").
   std::mutex mutex;
-  std::string state;
   std::set<std::string> stereo_on_in, stereo_off_in;
   ros::Subscriber enable_sub =
       nh.subscribe<std_msgs::Bool>("stereo/enable", 10, [&](const std_msgs::BoolConstPtr& b) {
+        const auto last = feedback.Last();
+        const std::string state = last ? last->state.substr(0, last->state.find('/')) : "";
         const std::lock_guard<std::mutex> lock(mutex);
         (b->data ? stereo_on_in : stereo_off_in).insert(state);
       });
   client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                  [&](const stand_in_line_msgs::BuyCoffeeFeedbackConstPtr& f) {
-                    const std::lock_guard<std::mutex> lock(mutex);
-                    state = f->state.substr(0, f->state.find('/'));  // "stand_in_line/..."
-                    steps.insert(f->step);
-                    log += std::to_string(ros::Time::now().toSec()) + " step " +
-                           std::to_string(f->step) + " " + f->state + ": " + f->detail + "\n";
-                  });
+                  feedback.Callback());
   // The errand's health on /diagnostics (ros/diagnostics.h): its states as they run.
   std::set<std::string> errand_status;
   ros::Subscriber diagnostics_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
@@ -90,7 +90,10 @@ TEST(CoffeeRunLaunch, DeliversTheCupThroughEveryStep) {
   const ros::WallTime start = ros::WallTime::now();
   ASSERT_TRUE(stand_in_line_ros::testing::WaitUntilDone(client, wall_limit))
       << "not done after " << wall_limit << " s wall\n"
-      << log;
+      << Log();
+  const std::string log = Log();
+  std::set<int> steps;
+  for (const auto& [time, f] : feedback.All()) steps.insert(f.step);
   const auto result = client.getResult();
   ASSERT_TRUE(result);
   EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)

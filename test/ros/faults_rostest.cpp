@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -77,22 +76,16 @@ TEST(Faults, LosingAModuleStopsTheBaseTheModuleReturnsAndTheErrandEnds) {
   stand_in_line_msgs::BuyCoffeeGoal goal;
   goal.deliver_to.header.frame_id = "map";
   goal.deliver_to.pose = stand_in_line_ros::ToRos(place);
-  std::mutex mutex;
-  std::string state, log;
+  const stand_in_line_ros::testing::FeedbackLog<stand_in_line_msgs::BuyCoffeeFeedback> feedback;
   client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                  [&](const stand_in_line_msgs::BuyCoffeeFeedbackConstPtr& f) {
-                    const std::lock_guard<std::mutex> lock(mutex);
-                    state = f->state;
-                    log += std::to_string(ros::Time::now().toSec()) + " " + f->state + ": " +
-                           f->detail + "\n";
-                  });
+                  feedback.Callback());
   const auto State = [&] {
-    const std::lock_guard<std::mutex> lock(mutex);
-    return state;
+    const auto last = feedback.Last();
+    return last ? last->state : std::string();
   };
   const auto Log = [&] {
-    const std::lock_guard<std::mutex> lock(mutex);
-    return log;
+    return feedback.Text(
+        [](const stand_in_line_msgs::BuyCoffeeFeedback& f) { return f.state + ": " + f.detail; });
   };
   const ros::WallTime start = ros::WallTime::now();
   const auto left = [&] { return wall_limit - (ros::WallTime::now() - start).toSec(); };

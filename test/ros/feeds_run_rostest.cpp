@@ -49,7 +49,6 @@ TEST(FeedsRunLaunch, TheHeadOfTheLineGoesToAFreeTill) {
         ++messages;
       });
   int robot_server = -1;
-  std::string log;
   ros::Subscriber line_sub = nh.subscribe<stand_in_line_msgs::LineState>(
       "line_state", 10, [&](const stand_in_line_msgs::LineStateConstPtr& s) {
         const std::lock_guard<std::mutex> lock(mutex);
@@ -63,16 +62,19 @@ TEST(FeedsRunLaunch, TheHeadOfTheLineGoesToAFreeTill) {
   const stand_in_line_msgs::StandInLineGoal goal =
       stand_in_line_ros::LineGoalOf(scenario.Site(), line);
   ASSERT_EQ(goal.servers.size(), servers.size());
+  const stand_in_line_ros::testing::FeedbackLog<stand_in_line_msgs::StandInLineFeedback> feedback;
+  const auto Log = [&feedback] {
+    return feedback.Text([](const stand_in_line_msgs::StandInLineFeedback& f) {
+      return f.state + ", place " + std::to_string(f.place_in_line);
+    });
+  };
   client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                  [&](const stand_in_line_msgs::StandInLineFeedbackConstPtr& f) {
-                    const std::lock_guard<std::mutex> lock(mutex);
-                    log += std::to_string(ros::Time::now().toSec()) + " " + f->state + ", place " +
-                           std::to_string(f->place_in_line) + "\n";
-                  });
+                  feedback.Callback());
   const ros::WallTime start = ros::WallTime::now();
   ASSERT_TRUE(stand_in_line_ros::testing::WaitUntilDone(client, wall_limit))
       << "not done after " << wall_limit << " s wall\n"
-      << log;
+      << Log();
+  const std::string log = Log();
   const auto result = client.getResult();
   ASSERT_TRUE(result);
   EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)

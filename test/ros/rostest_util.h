@@ -3,10 +3,14 @@
 // Small helpers shared by the gtest nodes of the rostests (test/ros/*.test).
 
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <boost/shared_ptr.hpp>
 
 #include <dynamic_reconfigure/DoubleParameter.h>
 #include <dynamic_reconfigure/Reconfigure.h>
@@ -73,6 +77,51 @@ inline bool NodeAlive(const std::string& node) {
   }
   return false;
 }
+
+// The feedback of an action goal, as it comes on the client's spin thread (sendGoal's feedback
+// argument: Callback()), with the ROS time [s] of its arrival. The record lives in state shared
+// with the callback: the result and the feedback come on topics of their own, so the last
+// feedback can follow the result, and then arrive after the test body returned. It writes into a
+// live record, not into the test's destroyed locals (a faults run once died in CI so, "malloc():
+// unaligned tcache chunk detected", leaving no test results).
+template <typename Feedback>
+class FeedbackLog {
+ public:
+  std::function<void(const boost::shared_ptr<const Feedback>&)> Callback() const {
+    return [shared = shared_](const boost::shared_ptr<const Feedback>& f) {
+      const std::lock_guard<std::mutex> lock(shared->mutex);
+      shared->all.emplace_back(ros::Time::now().toSec(), *f);
+    };
+  }
+  size_t Count() const {
+    const std::lock_guard<std::mutex> lock(shared_->mutex);
+    return shared_->all.size();
+  }
+  std::optional<Feedback> Last() const {
+    const std::lock_guard<std::mutex> lock(shared_->mutex);
+    if (shared_->all.empty()) return std::nullopt;
+    return shared_->all.back().second;
+  }
+  // Every feedback so far, with its arrival time.
+  std::vector<std::pair<double, Feedback>> All() const {
+    const std::lock_guard<std::mutex> lock(shared_->mutex);
+    return shared_->all;
+  }
+  // One line per feedback, for a failure's message: "<time> <line(feedback)>".
+  template <typename Line>
+  std::string Text(Line line) const {
+    std::string text;
+    for (const auto& [time, f] : All()) text += std::to_string(time) + " " + line(f) + "\n";
+    return text;
+  }
+
+ private:
+  struct Shared {
+    std::mutex mutex;
+    std::vector<std::pair<double, Feedback>> all;
+  };
+  std::shared_ptr<Shared> shared_ = std::make_shared<Shared>();
+};
 
 // Records what the nodes log through /rosout.
 class LogRecorder {
