@@ -249,6 +249,12 @@ bool CoffeeTask::TimeOut(double time, const std::string& cause) {
   return false;
 }
 
+void CoffeeTask::Postpone(double seconds) {
+  if (!(seconds > 0)) return;
+  entered_ += seconds;
+  if (state_ == CoffeeState::kStandInLine) line_.Postpone(seconds);
+}
+
 void CoffeeTask::Enter(CoffeeState state, double time, std::string reason) {
   state_ = state;
   entered_ = time;

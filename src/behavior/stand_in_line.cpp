@@ -304,6 +304,14 @@ bool StandInLine::TimeOut(double time, const std::string& cause) {
   return true;
 }
 
+void StandInLine::Postpone(double seconds) {
+  if (seconds > 0) entered_ += seconds;
+}
+
+bool StandInLine::WaitsForDetection() const {
+  return state_ == LineState::kChooseLine || state_ == LineState::kLook;
+}
+
 void StandInLine::Enter(LineState state, double time, std::string reason) {
   state_ = state;
   entered_ = time;

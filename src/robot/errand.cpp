@@ -74,10 +74,45 @@ void Errand::SetLineModel(const social::LineModel& model) {
 
 ErrandDecision Errand::StepUnsensed(double time, const std::string& missing,
                                     const std::string& hint) {
+  ResumeHeldClock(time);  // a pose lost while detections are away: the clock runs from here
   if (!unsensed_since_) unsensed_since_ = time;
-  ErrandDecision d;
-  d.velocity = Velocity{};  // no pose, no motion
   const bool timed_out = coffee_ ? coffee_->TimeOut(time, missing) : line_->TimeOut(time, missing);
+  ErrandDecision d = Stopped(missing);
+  if (timed_out) {
+    d.reason = coffee_ ? coffee_->reason() : line_->reason();
+    d.failed = true;
+  } else {
+    EndIfLostTooLong(time - *unsensed_since_, missing, hint, &d);
+  }
+  return d;
+}
+
+bool Errand::WaitsForDetection() const {
+  return coffee_ ? coffee_->WaitsForDetection() : line_->WaitsForDetection();
+}
+
+ErrandDecision Errand::StepWithoutDetections(double time, const std::string& missing,
+                                             const std::string& hint) {
+  if (!held_since_) held_since_ = time;
+  ErrandDecision d = Stopped(missing);
+  EndIfLostTooLong(time - *held_since_, missing, hint, &d);
+  return d;
+}
+
+void Errand::ResumeHeldClock(double time) {
+  if (!held_since_) return;
+  const double held = time - *held_since_;
+  if (coffee_) {
+    coffee_->Postpone(held);
+  } else {
+    line_->Postpone(held);
+  }
+  held_since_.reset();
+}
+
+ErrandDecision Errand::Stopped(const std::string& missing) const {
+  ErrandDecision d;
+  d.velocity = Velocity{};  // no sensing, no motion
   if (coffee_) {
     const CoffeeState cs = coffee_->state();
     d.state = behavior::ToString(cs);
@@ -93,22 +128,23 @@ ErrandDecision Errand::StepUnsensed(double time, const std::string& missing,
   }
   d.why = missing;
   d.reason = missing;
-  if (timed_out) {
-    d.reason = coffee_ ? coffee_->reason() : line_->reason();
-    d.failed = true;
-  } else if (lost_ || time - *unsensed_since_ >= sensing_timeout_s_) {
-    if (!lost_) {
-      lost_ = missing + " for " + FormatFixed(sensing_timeout_s_, 0) + " s" +
-              (hint.empty() ? "" : ": " + hint);
-    }
-    d.reason = *lost_;
-    d.failed = true;
-  }
   return d;
+}
+
+void Errand::EndIfLostTooLong(double lost_for, const std::string& missing, const std::string& hint,
+                              ErrandDecision* d) {
+  if (!lost_ && lost_for < sensing_timeout_s_) return;
+  if (!lost_) {
+    lost_ = missing + " for " + FormatFixed(sensing_timeout_s_, 0) + " s" +
+            (hint.empty() ? "" : ": " + hint);
+  }
+  d->reason = *lost_;
+  d->failed = true;
 }
 
 ErrandDecision Errand::Step(const ErrandInput& in) {
   unsensed_since_.reset();
+  ResumeHeldClock(in.sensing.time);
   if (lost_) {  // ended for lack of sensing: stays ended
     ErrandDecision d = StepUnsensed(in.sensing.time, *lost_);
     d.why = d.reason = *lost_;

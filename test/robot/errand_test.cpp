@@ -234,5 +234,93 @@ TEST(Errand, TheStatesTimeOutRunsWithoutSensing) {
       << d.reason;
 }
 
+// The detections stop while the line behaviour looks (stereo_vision gone or restarting): the
+// robot stops and the look's clock is held, so the look resumes when they come back and its
+// time-out counts only the time it had them; away for the sensing time-out, they end the errand.
+TEST(Errand, WithoutDetectionsTheLookWaitsWithItsClockHeld) {
+  RobotConfig config = Config();
+  config.loop.sensing_timeout_s = 30.0;
+  const double look = config.line.timeouts.look_s;
+  Errand errand(Errand::Kind::kLine, config, Kiosk());
+  EXPECT_FALSE(errand.WaitsForDetection());  // one line: it starts approaching it
+  const Pose2 view = errand.Line().ApproachPose();
+  errand.Step(At(0.0, view));  // there: it looks from here on
+  ASSERT_EQ(errand.Step(At(0.1, view)).state, "look");
+  EXPECT_TRUE(errand.WaitsForDetection());
+  ASSERT_EQ(errand.Step(At(1.0, view)).state, "look");
+  // 4 * look_s without detections: stopped, waiting, not timed out.
+  ErrandDecision d;
+  for (double t = 1.1; t < 1.0 + 4 * look; t += 0.1) {
+    d = errand.StepWithoutDetections(t, "no people message", "is stereo_vision running?");
+    ASSERT_FALSE(d.failed) << t << ": " << d.reason;
+  }
+  ASSERT_TRUE(d.velocity.has_value());
+  EXPECT_EQ(d.velocity->v, 0.0);
+  EXPECT_EQ(d.state, "look");
+  EXPECT_EQ(d.why, "no people message");
+  // Back: the look goes on, with the time it had left (entered at 0 or 0.1, held from 1.1 to
+  // t0).
+  const double t0 = 1.0 + 4 * look;
+  d = errand.Step(At(t0, view));
+  EXPECT_EQ(d.state, "look");
+  EXPECT_FALSE(d.failed) << d.reason;
+  const double held = t0 - 1.1;
+  EXPECT_FALSE(errand.Step(At(held + look - 0.3, view)).failed);
+  d = errand.Step(At(held + look + 0.3, view));
+  EXPECT_TRUE(d.failed);
+  EXPECT_NE(d.reason.find("look: time-out after"), std::string::npos) << d.reason;
+
+  // Gone for good: the sensing time-out ends the errand, naming what is missing.
+  Errand gone(Errand::Kind::kLine, Config(), Kiosk());
+  gone.Step(At(0.0, view));
+  gone.Step(At(0.1, view));
+  const double timeout = Config().loop.sensing_timeout_s;
+  for (double t = 0.2; t < 0.2 + timeout - 0.05; t += 0.1) {
+    ASSERT_FALSE(
+        gone.StepWithoutDetections(t, "no people message", "is stereo_vision running?").failed)
+        << t;
+  }
+  d = gone.StepWithoutDetections(0.2 + timeout, "no people message", "is stereo_vision running?");
+  EXPECT_TRUE(d.failed);
+  EXPECT_EQ(d.reason, "no people message for " + std::to_string(static_cast<int>(timeout)) +
+                          " s: is stereo_vision running?");
+  EXPECT_TRUE(gone.Step(At(0.3 + timeout, view)).failed);
+}
+
+// The coffee errand's look (standing in line) holds its clock the same way, and the errand's own
+// state with it.
+TEST(Errand, TheCoffeeErrandsLookWaitsForDetectionsToo) {
+  RobotConfig config = Config();
+  config.loop.sensing_timeout_s = 30.0;
+  const double look = config.line.timeouts.look_s;
+  Errand errand(Errand::Kind::kCoffee, config, Kiosk());
+  ErrandInput in = At(0.0, {4.0, 16.5, 0.0});
+  in.order = behavior::Order{{4.0, 16.5, 0.0}, "coffee"};
+  ASSERT_EQ(errand.Step(in).state, "navigate_to_counter");
+  EXPECT_FALSE(errand.WaitsForDetection());
+  const Pose2 view = errand.Line().ApproachPose();
+  double t = 1.0;
+  ErrandDecision d;
+  for (; t < 3.0 && d.state != "stand_in_line/look"; t += 0.1) {
+    ErrandInput a = At(t, view);
+    a.navigation_arrived = true;
+    d = errand.Step(a);
+  }
+  ASSERT_EQ(d.state, "stand_in_line/look");
+  EXPECT_TRUE(errand.WaitsForDetection());
+  const double held_from = t;
+  for (; t < held_from + 3 * look; t += 0.1) {
+    d = errand.StepWithoutDetections(t, "no people message", "is stereo_vision running?");
+    ASSERT_FALSE(d.failed) << t << ": " << d.reason;
+    EXPECT_EQ(d.state, "stand_in_line/look");
+  }
+  d = errand.Step(At(t, view));
+  EXPECT_EQ(d.state, "stand_in_line/look");
+  EXPECT_FALSE(d.failed) << d.reason;
+  d = errand.Step(At(t + look + 0.3, view));
+  EXPECT_TRUE(d.failed);
+  EXPECT_NE(d.reason.find("look: time-out after"), std::string::npos) << d.reason;
+}
+
 }  // namespace
 }  // namespace stand_in_line::robot

@@ -132,34 +132,13 @@ class ScriptedWorld {
   ros::WallTimer timer_;
 };
 
-// The feedback of a goal, as it comes on the client's spin thread. Shared with the callback, so
-// that a feedback arriving after the test body returned (the last one can follow the result)
-// writes into a live record, not into the test's destroyed locals.
-class FeedbackRecord {
+// The goal's feedback (rostest_util.h: a record that outlives the test body), and its last state.
+class FeedbackRecord : public testing::FeedbackLog<stand_in_line_msgs::StandInLineFeedback> {
  public:
-  Client::SimpleFeedbackCallback Callback() {
-    return [self = state_](const stand_in_line_msgs::StandInLineFeedbackConstPtr& f) {
-      const std::lock_guard<std::mutex> lock(self->mutex);
-      ++self->count;
-      self->last = f->state;
-    };
+  std::string LastState() const {
+    const auto last = Last();
+    return last ? last->state : std::string();
   }
-  int Count() const {
-    const std::lock_guard<std::mutex> lock(state_->mutex);
-    return state_->count;
-  }
-  std::string Last() const {
-    const std::lock_guard<std::mutex> lock(state_->mutex);
-    return state_->last;
-  }
-
- private:
-  struct State {
-    std::mutex mutex;
-    int count = 0;
-    std::string last;
-  };
-  std::shared_ptr<State> state_ = std::make_shared<State>();
 };
 
 stand_in_line_msgs::StandInLineGoal Goal(double x, double y, double direction,
@@ -303,7 +282,7 @@ TEST_F(StandInLineNodeTest, WithoutARobotPoseTheGoalIsAbortedNamingIt) {
 }
 
 // Issue 20: with stereo_vision gone the errand ended "look: time-out after 5 s" without a word
-// of the camera node. Now the failure names it.
+// of the camera node. Now the look waits for it, its clock held, and the failure names it.
 TEST_F(StandInLineNodeTest, WithoutDetectionsTheGoalIsAbortedNamingStereoVision) {
   world_.publish_people = false;
   client_.sendGoal(Goal(world_.x + 2.0, world_.y, M_PI / 2));
@@ -313,8 +292,33 @@ TEST_F(StandInLineNodeTest, WithoutDetectionsTheGoalIsAbortedNamingStereoVision)
   EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::ABORTED)
       << client_.getState().toString();
   ASSERT_TRUE(client_.getResult());
-  EXPECT_NE(client_.getResult()->reason.find("while looking: is stereo_vision running?"),
-            std::string::npos)
+  EXPECT_EQ(client_.getResult()->reason, "no people message for 10 s: is stereo_vision running?");
+}
+
+// A stereo_vision that comes back resumes the look: 8 s without detections while looking, past
+// the look's 5 s time-out, hold its clock (robot::Errand::StepWithoutDetections); with the
+// detections back the goal goes on to take the head of the empty line. (In CI a respawned
+// stereo_vision once took more than 5 s of sim time to publish, and the errand failed.)
+TEST_F(StandInLineNodeTest, DetectionsBackAfterTheLooksTimeOutResumeTheLook) {
+  FeedbackRecord feedback;
+  world_.publish_people = false;
+  client_.sendGoal(Goal(world_.x + 2.0, world_.y, M_PI / 2), Client::SimpleDoneCallback(),
+                   Client::SimpleActiveCallback(), feedback.Callback());
+  ASSERT_TRUE(PollUntil([&] { return feedback.LastState() == "look"; }, 60.0))
+      << "never looked: " << feedback.LastState();
+  const ros::Time looking = ros::Time::now();
+  PollUntil(
+      [&] { return (ros::Time::now() - looking).toSec() > 8.0 || client_.getState().isDone(); },
+      30.0);
+  EXPECT_FALSE(client_.getState().isDone()) << client_.getState().getText();
+  EXPECT_EQ(feedback.LastState(), "look");
+  EXPECT_EQ(world_.LastV(), 0.0);  // stopped while it waits
+  world_.publish_people = true;
+  ASSERT_TRUE(client_.waitForResult(ros::Duration(120.0)));
+  EXPECT_EQ(client_.getState(), actionlib::SimpleClientGoalState::SUCCEEDED)
+      << client_.getState().getText();
+  ASSERT_TRUE(client_.getResult());
+  EXPECT_NE(client_.getResult()->reason.find("nobody"), std::string::npos)
       << client_.getResult()->reason;
 }
 
@@ -361,12 +365,12 @@ TEST_F(StandInLineNodeTest, AtTheHeadOfALineThatFeedsTwoTillsItWaitsThenGoesToTh
                    feedback.Callback());
   // At the head it waits for a till (and stays at the post) while both are busy.
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(150.0);
-  while (ros::ok() && feedback.Last() != "wait_for_server" && ros::WallTime::now() < end) {
+  while (ros::ok() && feedback.LastState() != "wait_for_server" && ros::WallTime::now() < end) {
     ros::WallDuration(0.05).sleep();
   }
-  ASSERT_EQ(feedback.Last(), "wait_for_server");
+  ASSERT_EQ(feedback.LastState(), "wait_for_server");
   ros::WallDuration(2.0).sleep();
-  EXPECT_EQ(feedback.Last(), "wait_for_server");
+  EXPECT_EQ(feedback.LastState(), "wait_for_server");
   EXPECT_FALSE(client_.getState().isDone());
   EXPECT_EQ(world_.RobotServer(), -1);
   EXPECT_LT(std::hypot(world_.x - 2.0, world_.y), 0.4) << world_.x << ", " << world_.y;

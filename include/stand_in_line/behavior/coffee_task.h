@@ -124,6 +124,13 @@ class CoffeeTask {
   // line, the line behaviour's) still runs; when one has expired the errand fails, its reason
   // naming the state, the time-out and `cause`. Returns true then.
   bool TimeOut(double time, const std::string& cause);
+  // Holds the current state's clock (and, standing in line, the line behaviour's) for `seconds`
+  // (StandInLine::Postpone).
+  void Postpone(double seconds);
+  // Standing in line, in a state that waits for a fresh detection (StandInLine::WaitsForDetection).
+  bool WaitsForDetection() const {
+    return state_ == CoffeeState::kStandInLine && line_.WaitsForDetection();
+  }
 
   CoffeeState state() const { return state_; }
   const std::string& reason() const { return reason_; }

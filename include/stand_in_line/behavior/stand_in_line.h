@@ -203,6 +203,12 @@ class StandInLine {
   // current state's time-out still runs. When it has expired the behaviour fails, its reason
   // naming the state, the time-out and `cause` (what sensing lacked); returns true then.
   bool TimeOut(double time, const std::string& cause);
+  // Holds the current state's clock for `seconds` (the time its input was away, as a camera that
+  // restarts): its time-out counts from `seconds` later. Negative or NaN holds nothing.
+  void Postpone(double seconds);
+  // True in the states that wait for a fresh detection to go on (choosing the line, looking):
+  // without detections they can only time out.
+  bool WaitsForDetection() const;
 
   LineState state() const { return state_; }
   const std::string& reason() const { return reason_; }

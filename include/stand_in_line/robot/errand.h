@@ -78,6 +78,18 @@ class Errand {
   // stops the robot. A sensed Step afterwards resumes where the behaviour was.
   ErrandDecision StepUnsensed(double time, const std::string& missing,
                               const std::string& hint = "");
+  // Whether the behaviour waits for a fresh detection to go on (choosing the line, looking;
+  // behavior::StandInLine::WaitsForDetection).
+  bool WaitsForDetection() const;
+  // A cycle at `time` [s] in which the detections have stopped (the camera's node is gone:
+  // `missing` names what, `hint` what to check) while the behaviour WaitsForDetection. Unlike
+  // StepUnsensed, the state's clock is held: its time-out counts the time it had detections, so
+  // that a camera that restarts resumes a look rather than ending it ("look: time-out after
+  // 5 s"). Detections away longer than sensing_timeout_s end the errand failed with
+  // "<missing> for <N> s: <hint>". The decision stops the robot; the next Step resumes the state
+  // with its clock moved on by the time held.
+  ErrandDecision StepWithoutDetections(double time, const std::string& missing,
+                                       const std::string& hint = "");
 
   Kind kind() const { return kind_; }
   // At the line: the line task, or the errand from standing in line to thanking. Localization
@@ -99,6 +111,14 @@ class Errand {
 
  private:
   ErrandDecision Decide(const ErrandInput& in);  // the behaviour's decision, before routing
+  // A stopped decision naming the current state and `missing` (the cycles without sensing).
+  ErrandDecision Stopped(const std::string& missing) const;
+  // Sensing lost for `lost_for` [s] of at least sensing_timeout_s: ends the errand (*d failed,
+  // its reason "<missing> for <N> s: <hint>"), for good.
+  void EndIfLostTooLong(double lost_for, const std::string& missing, const std::string& hint,
+                        ErrandDecision* d);
+  // Ends a hold (StepWithoutDetections) at `time` [s]: the behaviour's clock moves on by it.
+  void ResumeHeldClock(double time);
 
   Kind kind_;
   behavior::StandInLineTask task_;
@@ -108,6 +128,7 @@ class Errand {
   double sensing_timeout_s_ = 10.0;       // [s] RobotLoopOptions::sensing_timeout_s
   double localize_beyond_m_ = 0.0;        // [m] RobotLoopOptions::localize_beyond_m
   std::optional<double> unsensed_since_;  // [s] sensing has failed since
+  std::optional<double> held_since_;      // [s] detections have been away since (held clock)
   std::optional<std::string> lost_;       // the errand ended for lack of sensing: why
 };
 

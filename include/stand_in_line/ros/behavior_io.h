@@ -104,6 +104,10 @@ class BehaviorIo {
   // and no detection for kPeopleSilentS since perception was enabled or the last one came),
   // "nobody takes speech/say: is text_to_speech running?" (utterances unspoken); "" when none.
   std::string MissingModules(const ros::Time& now) const;
+  // True while perceiving with no detection for kPeopleSilentS (stereo_vision gone).
+  bool DetectionsStopped(const ros::Time& now) const {
+    return PeopleSilentFor(now) > kPeopleSilentS;
+  }
   // [s] stereo_vision publishes a detection per frame (the paper's 0.8 s cycle): silence this long
   // while looking is a missing module, not a slow one.
   static constexpr double kPeopleSilentS = 3.0;

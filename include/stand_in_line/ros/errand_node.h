@@ -26,7 +26,12 @@
 // the result's success and reason say how it ended. Without the robot's pose (BehaviorIo::Sense)
 // the robot stops and the errand's time-outs still run (robot::Errand::StepUnsensed): the goal
 // is aborted when one expires, or after config/robot.yaml's sensing_timeout_s without a pose
-// ("no robot pose (map -> base_link) for 10 s: is navigation running?").
+// ("no robot pose (map -> base_link) for 10 s: is navigation running?"). Without detections
+// (no people message for BehaviorIo::kPeopleSilentS) while the errand waits for one (choosing
+// the line, looking) the robot stops too, but the state's clock is held
+// (robot::Errand::StepWithoutDetections): a stereo_vision that restarts resumes the look; one
+// gone for sensing_timeout_s more ends the goal ("no people message for 10 s: is stereo_vision
+// running?").
 // Topics and tf: ros/behavior_io.h (people, scan, sonar/<i>, bump, speech/answer, speech/done,
 // servers_free, cup_holder/image_raw in; cmd_vel, pan_tilt/command, speech/say, line_state,
 // line_markers, navigation/hold_localization and stereo/enable out: true while the errand is at
@@ -162,7 +167,9 @@ class ErrandNode {
   void OnGoal(GoalHandle goal);
   void OnCancel(GoalHandle goal);
   void OnTimer(const ros::TimerEvent& event);
-  void Finish(bool success, const std::string& reason);
+  // Ends the goal; a failure's reason gets what the errand lacks (BehaviorIo::MissingModules)
+  // unless `reason` names it already (`name_missing` false).
+  void Finish(bool success, const std::string& reason, bool name_missing = true);
   // The goal is over: drop it and the errand, stop the base, leave the line phase.
   void Release();
   // The leg running: reached, or given up (move_base's state).
@@ -332,13 +339,14 @@ void ErrandNode<Action>::Release() {
 }
 
 template <typename Action>
-void ErrandNode<Action>::Finish(bool success, const std::string& reason) {
+void ErrandNode<Action>::Finish(bool success, const std::string& reason, bool name_missing) {
   typename Traits::Result result;
   result.success = success;
   result.reason = reason;
   // A failure names the module it lacked, if one is gone ("look: time-out after 5 s (no people
   // message for 6.0 s while looking: is stereo_vision running?)").
-  const std::string missing = success ? std::string() : io_->MissingModules(ros::Time::now());
+  const std::string missing =
+      success || !name_missing ? std::string() : io_->MissingModules(ros::Time::now());
   if (!missing.empty()) result.reason += " (" + missing + ")";
   if (success) {
     active_->setSucceeded(result, result.reason);
@@ -443,9 +451,19 @@ void ErrandNode<Action>::OnTimer(const ros::TimerEvent& /*event*/) {
     if (d.failed) Finish(false, d.reason);
     return;
   }
-  not_sensing_.clear();
   io_->SetPhase(errand_->HoldsLocalization(in.sensing.robot),
                 errand_->Camera() == stand_in_line::behavior::CoffeeCamera::kStereo);
+  if (errand_->WaitsForDetection() && io_->DetectionsStopped(now)) {
+    // stereo_vision is gone (or restarting): wait for it with the look's clock held. (Sense
+    // logs the silence.)
+    not_sensing_ = "no people message";
+    io_->Stop();
+    const stand_in_line::robot::ErrandDecision d = errand_->StepWithoutDetections(
+        now.toSec(), "no people message", "is stereo_vision running?");
+    if (d.failed) Finish(false, d.reason, false);
+    return;
+  }
+  not_sensing_.clear();
   const stand_in_line::behavior::ServicePoint& service = errand_->Task().services.at(service_);
   // A line that feeds several servers: which of the chosen line's are free (servers_free).
   in.sensing.servers_free = io_->ServersFree(service);
