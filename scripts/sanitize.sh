@@ -5,8 +5,8 @@
 # no ROS (test/*/ but test/ros/), each fuzz target's replay over its seed corpus
 # (<target>_replay, the same LLVMFuzzerTestOneInput without libFuzzer), and a short batch of
 # trials and a coffee run through the sanitized `sil`. Any sanitizer report fails the run, and
-# so does any failing assertion. Meant for .ci/run after scripts/test.sh once its time is known
-# to fit CI's limit beside it (bench/RESULTS.md: 2734 s beside a fresh clone's test.sh).
+# so does any failing assertion. .ci/run runs it after scripts/test.sh (bench/RESULTS.md: 1692 s
+# alone from a clean clone, without ccache).
 #
 # Fuzzing itself (libFuzzer, clang) is scripts/fuzz.sh, in build-fuzz/: `--fuzz-smoke [S]` here
 # also runs `fuzz.sh --smoke S` (a second, clang build).
