@@ -1,6 +1,7 @@
 // Benchmarks of the navigation core on the foyer map (data/maps/foyer.yaml):
 //  - ParticleFilter::Update with the laser strip (61 returns, 15 used) and the sonar ring (24, 12
-//    used), for 100 / 300 / 1000 particles; Predict alone; the likelihood field's construction.
+//    used, each scored at 5 points across its cone; 1 = on its axis), for 100 / 300 / 1000
+//    particles; Predict alone; the likelihood field's construction.
 //  - GridPlanner::MakePlan office -> kiosk (~40 m), and re-planning after temporary obstacles
 //    (which recomputes the inflation's distance transform).
 //  - BaseControl::Step with a full set of readings.
@@ -67,6 +68,7 @@ const Pose2 kPose{27.0, 12.9, 0.0};
 void BM_ParticleFilterUpdate(benchmark::State& state) {
   nav::ParticleFilterOptions options;
   options.particles = static_cast<int>(state.range(0));
+  options.sonar_arc_points = static_cast<int>(state.range(1));  // 1: the echo on the axis only
   options.resample_threshold = 1.0;  // resample every update: the worst case
   nav::ParticleFilter filter(Foyer(), options);
   filter.Initialize(kPose, Eigen::Vector3d(0.2, 0.2, 0.05));
@@ -77,7 +79,13 @@ void BM_ParticleFilterUpdate(benchmark::State& state) {
   }
   state.counters["laser_returns"] = static_cast<double>(r.laser.size());
 }
-BENCHMARK(BM_ParticleFilterUpdate)->Arg(100)->Arg(300)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ParticleFilterUpdate)
+    ->ArgNames({"particles", "arc"})
+    ->Args({100, 5})
+    ->Args({300, 1})
+    ->Args({300, 5})
+    ->Args({1000, 5})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_ParticleFilterPredictUpdateEstimate(benchmark::State& state) {
   // One localization cycle as the simulator or the node runs it at 2-5 Hz.

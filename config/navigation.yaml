@@ -16,6 +16,9 @@ particle_filter:
   laser_z_rand: 0.1
   sonar_beams: 12               # of the ring's 24 (paper §4)
   sonar_max_range_m: 6.4
+  sonar_cone_rad: 0.5235987755982988  # 30 deg: an echo is scored at its best point across the cone
+  sonar_arc_points: 5
+  sonar_mount_radius_m: 0.305
   sonar_sigma_m: 0.1
   sonar_sigma_per_m: 0.1
   sonar_z_hit: 1.0

@@ -37,6 +37,9 @@ ParticleFilterOptions ParticleFilterOptions::Load(OptionReader& reader) {
   reader.Get("laser_z_rand", &o.laser_z_rand);
   reader.Get("sonar_beams", &o.sonar_beams);
   reader.Get("sonar_max_range_m", &o.sonar_max_range_m);
+  reader.Get("sonar_cone_rad", &o.sonar_cone_rad);
+  reader.Get("sonar_arc_points", &o.sonar_arc_points);
+  reader.Get("sonar_mount_radius_m", &o.sonar_mount_radius_m);
   reader.Get("sonar_sigma_m", &o.sonar_sigma_m);
   reader.Get("sonar_sigma_per_m", &o.sonar_sigma_per_m);
   reader.Get("sonar_z_hit", &o.sonar_z_hit);
@@ -80,6 +83,10 @@ void ParticleFilterOptions::Validate() const {
   RequirePositive(laser_z_rand, kSection, "laser_z_rand");
   RequireInRange(sonar_beams, 0, 10000, kSection, "sonar_beams");
   RequirePositive(sonar_max_range_m, kSection, "sonar_max_range_m");
+  RequireInRange(sonar_cone_rad, 0.0, M_PI, kSection, "sonar_cone_rad");
+  RequireOption(sonar_arc_points >= 1 && sonar_arc_points <= 64, kSection, "sonar_arc_points",
+                "must be in [1, 64]", sonar_arc_points);
+  RequireNonNegative(sonar_mount_radius_m, kSection, "sonar_mount_radius_m");
   RequirePositive(sonar_sigma_m, kSection, "sonar_sigma_m");
   RequireNonNegative(sonar_sigma_per_m, kSection, "sonar_sigma_per_m");
   RequireNonNegative(sonar_z_hit, kSection, "sonar_z_hit");
@@ -275,11 +282,15 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
     return result;
   }
 
-  // The returns used, as end points in base_link with the 1 / (2 sigma^2) of their model.
+  // The returns used, as end points in base_link with the 1 / (2 sigma^2) of their model. A
+  // sonar echo comes from the nearest thing anywhere in its cone, so its end point is an arc:
+  // points [first, first + count) of `arc`, and its distance to the walls the least over them.
   struct Beam {
     double x, y, inv_two_sigma2, z_hit, z_rand;
+    int first = 0, count = 0;  // arc points (none: the end point x, y)
   };
   std::vector<Beam> beams;
+  std::vector<Eigen::Vector2d> arc;
   const int n_laser = static_cast<int>(laser_points.size());
   const int k_laser = std::min(o.laser_beams, n_laser);
   const double laser_inv = 1.0 / (2.0 * o.laser_sigma_m * o.laser_sigma_m);
@@ -301,8 +312,21 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
   for (int b = 0; b < k_sonar; ++b) {
     const SonarReading& s = sonar[valid_sonar[Spread(b, k_sonar, n_sonar)]];
     const double sigma = std::hypot(o.sonar_sigma_m, s.range * o.sonar_sigma_per_m);
-    beams.push_back({s.range * std::cos(s.bearing), s.range * std::sin(s.bearing),
-                     1.0 / (2.0 * sigma * sigma), o.sonar_z_hit, o.sonar_z_rand});
+    Beam beam{s.range * std::cos(s.bearing), s.range * std::sin(s.bearing),
+              1.0 / (2.0 * sigma * sigma), o.sonar_z_hit, o.sonar_z_rand};
+    // The echo travels from the transducer on the rim; its range is from the base_link origin.
+    const auto unit = [](double a) { return Eigen::Vector2d(std::cos(a), std::sin(a)); };
+    const Eigen::Vector2d mount = o.sonar_mount_radius_m * unit(s.bearing);
+    const double along = std::max(0.0, s.range - o.sonar_mount_radius_m);
+    if (o.sonar_arc_points > 1 && o.sonar_cone_rad > 0) {
+      beam.first = static_cast<int>(arc.size());
+      beam.count = o.sonar_arc_points;
+      for (int i = 0; i < o.sonar_arc_points; ++i) {
+        const double a = -0.5 * o.sonar_cone_rad + o.sonar_cone_rad * i / (o.sonar_arc_points - 1);
+        arc.emplace_back(mount + along * unit(s.bearing + a));
+      }
+    }
+    beams.push_back(beam);
   }
   result.sonar_used = static_cast<int>(beams.size()) - result.laser_used;
 
@@ -316,8 +340,18 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
     const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
     float* d = distances_.data() + static_cast<std::size_t>(k) * nb;
     for (int b = 0; b < nb; ++b) {
-      d[b] =
-          Field(pose.x + c * beams[b].x - s * beams[b].y, pose.y + s * beams[b].x + c * beams[b].y);
+      const Beam& beam = beams[b];
+      if (beam.count == 0) {
+        d[b] = Field(pose.x + c * beam.x - s * beam.y, pose.y + s * beam.x + c * beam.y);
+        continue;
+      }
+      float least = std::numeric_limits<float>::infinity();
+      for (int i = beam.first; i < beam.first + beam.count; ++i) {
+        const Eigen::Vector2d& q = arc[static_cast<std::size_t>(i)];
+        least =
+            std::min(least, Field(pose.x + c * q.x() - s * q.y(), pose.y + s * q.x() + c * q.y()));
+      }
+      d[b] = least;
     }
   }
   // Beam skipping: the weight of particles for which each beam lands near a wall.

@@ -280,6 +280,57 @@ TEST(ParticleFilter, SonarEchoesOffPeopleAreSkippedLikeTheLasers) {
   EXPECT_GE(ra.skipped, rb.skipped + 2);
 }
 
+// A hall (20 m x 14 m): driving along its south wall, 2 m from it, the only wall the sonar ring
+// reaches (6.5 m) is that one, and the laser strip sees nothing.
+OccupancyMap Hall() {
+  const Eigen::Vector3d origin(-0.5, -0.5, 0.0);
+  OccupancyMap map(420, 300, kRes, origin, CellState::kOccupied);
+  for (int j = 0; j < map.Height(); ++j) {
+    for (int i = 0; i < map.Width(); ++i) {
+      const Eigen::Vector2d c = map.CellCenter(i, j);
+      if (c.x() > 0 && c.x() < 20 && c.y() > 0 && c.y() < 14) map.Set(i, j, CellState::kFree);
+    }
+  }
+  return map;
+}
+
+// A sonar echo is the nearest wall anywhere in the 30 deg cone (Sense casts it so): off the
+// wall's normal it is shorter than along the axis. Scored on the axis, every oblique echo says
+// "nearer the wall" and the estimate slides towards it while the odometry (exact here) holds;
+// scored at its best point across the cone it stays.
+TEST(ParticleFilter, SonarEchoesAreScoredAcrossTheirCone) {
+  const OccupancyMap map = Hall();
+  auto drift = [&](int arc_points, std::uint32_t seed) {
+    ParticleFilterOptions options;
+    options.sonar_arc_points = arc_points;
+    options.sonar_beams = 24;
+    options.seed = seed;
+    ParticleFilter filter(map, options);
+    Pose2 truth{3.0, 2.0, 0.0}, odom{0.0, 0.0, 0.0};
+    filter.Initialize(truth, Eigen::Vector3d(0.05, 0.05, 0.02));
+    std::mt19937 rng(30 + seed);
+    double worst = 0;
+    for (int k = 0; k < 200; ++k) {  // 10 m east
+      truth = Compose(truth, {0.05, 0.0, 0.0});
+      const Pose2 prev = odom;
+      odom = Compose(odom, {0.05, 0.0, 0.0});
+      filter.Predict(prev, odom);
+      filter.Update(Sense(map, {}, truth, &rng));
+      const Pose2 e = filter.Estimate().pose;
+      worst = std::max(worst, std::abs(e.y - truth.y));
+    }
+    return worst;
+  };
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    const double cone = drift(5, seed), axis = drift(1, seed);
+    std::printf(
+        "seed %u: largest error across the hall %.3f m across the cone, %.3f m on the axis\n", seed,
+        cone, axis);
+    EXPECT_LT(cone, 0.08) << "seed " << seed << "; on the axis: " << axis;
+    EXPECT_GT(axis, 0.12) << "seed " << seed << ": the axis model should slide towards the wall";
+  }
+}
+
 TEST(ParticleFilter, SameSeedSameEstimates) {
   const OccupancyMap map = Corridor();
   auto estimate = [&](std::uint32_t seed) {

@@ -70,6 +70,17 @@ struct ParticleFilterOptions {
   int sonar_beams = 12;
   // Readings at or beyond this [m] are "no echo" and carry no information.
   double sonar_max_range_m = 6.4;
+  // The echo is the nearest thing anywhere in the transducer's cone (sim::RangeSensors casts it
+  // so, and real sonars answer so), not on its axis: a wall met obliquely answers from the
+  // cone's edge nearest to it, shorter than along the axis. Scored as an end point on the axis,
+  // every oblique echo says "the wall is nearer" and in a room with one wall in range the
+  // estimate slid towards it while odometry held (generated coffee seed 52: 1.57 m off with
+  // odometry 0.18 m off). The echo is scored at the best of sonar_arc_points end points across
+  // the cone (0.5236 rad = 30 deg, paper §4; 1 point = the axis only), from transducers on a rim
+  // of sonar_mount_radius_m (urdf/xavier.urdf: 0.305 m).
+  double sonar_cone_rad = 0.5235987755982988;
+  int sonar_arc_points = 5;
+  double sonar_mount_radius_m = 0.305;
   // [m] and [m/m]: sigma(r) = hypot(sonar_sigma_m, r * sonar_sigma_per_m). The 30 deg cone lets
   // the echo come from up to 15 deg off the axis: the end point can be ~0.13 r from the wall.
   double sonar_sigma_m = 0.1;
