@@ -30,7 +30,8 @@ options:
   --seed K         seed (default: the scenario's)
   --trace FILE     draw the run as a top view (PNG)
   --root DIR       package root with config/, data/ and urdf/ (default: found above the
-                   scenario file, else above the working directory)
+                   scenario file, else above the working directory, else the package
+                   sil belongs to)
   --help           this text
 
 Exit status: 0 when the coffee was delivered, 3 when the run failed, 1 on an error.
@@ -51,6 +52,7 @@ int RunCoffeeRun(const Args& args, std::ostream& out, std::ostream& err) {
       root = FindPackageRoot(fs::path(scenario_path).parent_path().string());
     }
     if (root.empty()) root = FindPackageRoot(".");
+    if (root.empty()) root = FindOwnPackageRoot();
     if (root.empty())
       throw std::invalid_argument("no package root (with package.xml) found; use --root");
     if (scenario_path.empty())

@@ -81,7 +81,8 @@ options:
   --trace DIR      draw each trial as a top view, DIR/trial_<seed>.png (paper Figure 16;
                    DIR/<scenario>_trial_<seed>.png with several scenarios)
   --root DIR       package root with config/, data/ and urdf/ (default: found above the
-                   scenario files, else above the working directory)
+                   scenario files, else above the working directory, else the package
+                   sil belongs to)
   --shard I/N      run only shard I of N of the batch (1 <= I <= N); needs --json
   --verbose        print each trial's log (state changes with their reasons, speech, ...)
   --help           this text
@@ -101,6 +102,7 @@ std::string RootOf(const ArgParser& parser, const std::string& scenario_path) {
   std::string root = parser.Get("--root").value_or("");
   if (root.empty()) root = FindPackageRoot(fs::path(scenario_path).parent_path().string());
   if (root.empty()) root = FindPackageRoot(".");
+  if (root.empty()) root = FindOwnPackageRoot();
   if (root.empty()) {
     throw std::invalid_argument(
         "no package root (with package.xml) above the scenario; use --root");

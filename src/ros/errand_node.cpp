@@ -40,6 +40,7 @@ stand_in_line_msgs::StandInLineGoal LineGoalOf(const stand_in_line::robot::Site&
 stand_in_line::robot::RobotConfig LoadRobotConfig(NodeParams* params) {
   auto root = params->Get<std::string>("package_root", "");
   if (root.empty()) root = stand_in_line::FindPackageRoot(".");
+  if (root.empty()) root = stand_in_line::FindOwnPackageRoot();
   if (root.empty()) {
     throw stand_in_line::OptionError(params->handle().resolveName("package_root") +
                                      ": not set and no package.xml above the working directory");

@@ -3,12 +3,15 @@
 // line; bad shards, splits and files are refused with one line.
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -60,6 +63,19 @@ class TrialsBatch : public ::testing::Test {
   }
   fs::path dir_;
 };
+
+// Run from a folder outside the package (a scenario there, no --root): sil finds the package it
+// belongs to instead of refusing with "no package root".
+TEST_F(TrialsBatch, OutsideThePackageWithoutRootFindsItsOwnPackage) {
+  const std::string command = "cd " + dir_.string() + " && " + SIL_BINARY +
+                              " trials --scenario empty_1s.yaml --trials 1 --json " +
+                              Path("own.json") + " >/dev/null 2>" + Path("own.err");
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_NE(WEXITSTATUS(status), 1) << ReadAll(Path("own.err"));
+  ASSERT_TRUE(fs::exists(Path("own.json"))) << ReadAll(Path("own.err"));
+  EXPECT_EQ(Json(Path("own.json"))["trials"].size(), 1u);
+}
 
 TEST_F(TrialsBatch, ShardsOfSeveralScenariosMergeIntoTheUnshardedRun) {
   const std::string batch = "--scenario " + Path("empty_1s.yaml") + " --scenario " +

@@ -57,5 +57,11 @@ std::string ResolveFile(const OptionReader& reader, const std::string& key, cons
 
 // The package root: the nearest folder at or above `start` holding package.xml (empty if none).
 std::string FindPackageRoot(const std::string& start);
+// The package root of the running program: the nearest package.xml above the executable (a
+// build inside the source tree), else <prefix>/share/stand_in_line of an installed
+// <prefix>/lib/stand_in_line/<program>; empty if neither (or not on Linux's /proc). The last
+// fallback of the tools and nodes that need config/ and data/, so that `sil trials` run from any
+// folder finds the package it belongs to.
+std::string FindOwnPackageRoot();
 
 }  // namespace stand_in_line
