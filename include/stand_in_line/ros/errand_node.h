@@ -456,10 +456,11 @@ void ErrandNode<Action>::OnTimer(const ros::TimerEvent& /*event*/) {
   if (errand_->WaitsForDetection() && io_->DetectionsStopped(now)) {
     // stereo_vision is gone (or restarting): wait for it with the look's clock held. (Sense
     // logs the silence.)
-    not_sensing_ = "no people message";
+    constexpr const char* kMissing = "no people message";
+    not_sensing_ = kMissing;
     io_->Stop();
-    const stand_in_line::robot::ErrandDecision d = errand_->StepWithoutDetections(
-        now.toSec(), "no people message", "is stereo_vision running?");
+    const stand_in_line::robot::ErrandDecision d =
+        errand_->StepWithoutDetections(now.toSec(), kMissing, "is stereo_vision running?");
     if (d.failed) Finish(false, d.reason, false);
     return;
   }
