@@ -101,16 +101,10 @@ std::string FindOwnPackageRoot() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (ec || exe.empty()) return "";
-  const auto is_root = [&](const fs::path& dir) {
-    return fs::exists(dir / "package.xml", ec) && fs::is_directory(dir / "config", ec);
-  };
-  for (fs::path dir = exe.parent_path(); !dir.empty(); dir = dir.parent_path()) {
-    if (is_root(dir)) return dir.string();
-    if (dir == dir.parent_path()) break;
-  }
+  if (std::string root = FindPackageRoot(exe.parent_path().string()); !root.empty()) return root;
   const fs::path installed =
       exe.parent_path().parent_path().parent_path() / "share" / "stand_in_line";
-  return is_root(installed) ? installed.string() : "";
+  return fs::exists(installed / "package.xml", ec) ? installed.string() : "";
 }
 
 }  // namespace stand_in_line

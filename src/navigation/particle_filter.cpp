@@ -282,22 +282,24 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
     return result;
   }
 
-  // The returns used, as end points in base_link with the 1 / (2 sigma^2) of their model. A
-  // sonar echo comes from the nearest thing anywhere in its cone, so its end point is an arc:
-  // points [first, first + count) of `arc`, and its distance to the walls the least over them.
+  // The returns used, each as end points [first, first + count) of `ends` (base_link) with the
+  // 1 / (2 sigma^2) of its model; its distance to the walls is the least over them. A laser
+  // return has one; a sonar echo comes from the nearest thing anywhere in its cone, so its end
+  // points lie across the cone.
   struct Beam {
-    double x, y, inv_two_sigma2, z_hit, z_rand;
-    int first = 0, count = 0;  // arc points (none: the end point x, y)
+    double inv_two_sigma2, z_hit, z_rand;
+    int first, count;
   };
   std::vector<Beam> beams;
-  std::vector<Eigen::Vector2d> arc;
+  std::vector<Eigen::Vector2d> ends;
   const int n_laser = static_cast<int>(laser_points.size());
   const int k_laser = std::min(o.laser_beams, n_laser);
   const double laser_inv = 1.0 / (2.0 * o.laser_sigma_m * o.laser_sigma_m);
   for (int b = 0; b < k_laser; ++b) {
     const Eigen::Vector2d& p = laser_points[Spread(b, k_laser, n_laser)];
     if (!p.allFinite()) continue;
-    beams.push_back({p.x(), p.y(), laser_inv, o.laser_z_hit, o.laser_z_rand});
+    beams.push_back({laser_inv, o.laser_z_hit, o.laser_z_rand, static_cast<int>(ends.size()), 1});
+    ends.push_back(p);
   }
   result.laser_used = static_cast<int>(beams.size());
   std::vector<int> valid_sonar;
@@ -309,24 +311,22 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
   }
   const int n_sonar = static_cast<int>(valid_sonar.size());
   const int k_sonar = std::min(o.sonar_beams, n_sonar);
+  const auto unit = [](double a) { return Eigen::Vector2d(std::cos(a), std::sin(a)); };
+  const int arc_points = o.sonar_cone_rad > 0 ? o.sonar_arc_points : 1;
   for (int b = 0; b < k_sonar; ++b) {
     const SonarReading& s = sonar[valid_sonar[Spread(b, k_sonar, n_sonar)]];
     const double sigma = std::hypot(o.sonar_sigma_m, s.range * o.sonar_sigma_per_m);
-    Beam beam{s.range * std::cos(s.bearing), s.range * std::sin(s.bearing),
-              1.0 / (2.0 * sigma * sigma), o.sonar_z_hit, o.sonar_z_rand};
-    // The echo travels from the transducer on the rim; its range is from the base_link origin.
-    const auto unit = [](double a) { return Eigen::Vector2d(std::cos(a), std::sin(a)); };
+    beams.push_back({1.0 / (2.0 * sigma * sigma), o.sonar_z_hit, o.sonar_z_rand,
+                     static_cast<int>(ends.size()), arc_points});
+    // The echo travels from the transducer on the rim; its range is from the base_link origin
+    // (one point: on the axis).
     const Eigen::Vector2d mount = o.sonar_mount_radius_m * unit(s.bearing);
     const double along = std::max(0.0, s.range - o.sonar_mount_radius_m);
-    if (o.sonar_arc_points > 1 && o.sonar_cone_rad > 0) {
-      beam.first = static_cast<int>(arc.size());
-      beam.count = o.sonar_arc_points;
-      for (int i = 0; i < o.sonar_arc_points; ++i) {
-        const double a = -0.5 * o.sonar_cone_rad + o.sonar_cone_rad * i / (o.sonar_arc_points - 1);
-        arc.emplace_back(mount + along * unit(s.bearing + a));
-      }
+    for (int i = 0; i < arc_points; ++i) {
+      const double a =
+          arc_points == 1 ? 0.0 : -0.5 * o.sonar_cone_rad + o.sonar_cone_rad * i / (arc_points - 1);
+      ends.emplace_back(mount + along * unit(s.bearing + a));
     }
-    beams.push_back(beam);
   }
   result.sonar_used = static_cast<int>(beams.size()) - result.laser_used;
 
@@ -340,14 +340,9 @@ UpdateResult ParticleFilter::Update(const std::vector<Eigen::Vector2d>& laser_po
     const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
     float* d = distances_.data() + static_cast<std::size_t>(k) * nb;
     for (int b = 0; b < nb; ++b) {
-      const Beam& beam = beams[b];
-      if (beam.count == 0) {
-        d[b] = Field(pose.x + c * beam.x - s * beam.y, pose.y + s * beam.x + c * beam.y);
-        continue;
-      }
       float least = std::numeric_limits<float>::infinity();
-      for (int i = beam.first; i < beam.first + beam.count; ++i) {
-        const Eigen::Vector2d& q = arc[static_cast<std::size_t>(i)];
+      for (int i = beams[b].first; i < beams[b].first + beams[b].count; ++i) {
+        const Eigen::Vector2d& q = ends[static_cast<std::size_t>(i)];
         least =
             std::min(least, Field(pose.x + c * q.x() - s * q.y(), pose.y + s * q.x() + c * q.y()));
       }

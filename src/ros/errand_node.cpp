@@ -42,8 +42,9 @@ stand_in_line::robot::RobotConfig LoadRobotConfig(NodeParams* params) {
   if (root.empty()) root = stand_in_line::FindPackageRoot(".");
   if (root.empty()) root = stand_in_line::FindOwnPackageRoot();
   if (root.empty()) {
-    throw stand_in_line::OptionError(params->handle().resolveName("package_root") +
-                                     ": not set and no package.xml above the working directory");
+    throw stand_in_line::OptionError(
+        params->handle().resolveName("package_root") +
+        ": not set, and no package.xml above the working directory or the program");
   }
   // The loop's and the behaviours' options from the parameters when they were loaded there
   // (<rosparam command="load"> of config/robot.yaml and config/behavior.yaml), else the files.

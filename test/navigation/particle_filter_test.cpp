@@ -177,22 +177,29 @@ TEST(ParticleFilter, ConvergesFromASpreadStartAndStaysConverged) {
   }
 }
 
-// A room 8 m x 6 m (free x in [0, 8], y in [0, 6]) with what makes a place recognizable: a
-// pillar, a box against the north wall and an alcove in the east wall.
-OccupancyMap Room() {
-  const Eigen::Vector3d origin(-0.5, -0.5, 0.0);
-  OccupancyMap map(180, 140, kRes, origin, CellState::kOccupied);
+// A map of `width` x `height` cells (origin (-0.5, -0.5)) whose cells are free where
+// `free(cell centre)` holds, occupied elsewhere.
+template <typename Free>
+OccupancyMap FreeWhere(int width, int height, const Free& free) {
+  OccupancyMap map(width, height, kRes, Eigen::Vector3d(-0.5, -0.5, 0.0), CellState::kOccupied);
   for (int j = 0; j < map.Height(); ++j) {
     for (int i = 0; i < map.Width(); ++i) {
-      const Eigen::Vector2d c = map.CellCenter(i, j);
-      const bool room = c.x() > 0 && c.x() < 8 && c.y() > 0 && c.y() < 6;
-      const bool alcove = c.x() >= 8 && c.x() < 8.8 && c.y() > 1.0 && c.y() < 2.2;
-      const bool pillar = std::hypot(c.x() - 5.0, c.y() - 2.0) < 0.3;
-      const bool box = c.x() > 1.0 && c.x() < 2.2 && c.y() > 5.2;
-      if ((room || alcove) && !pillar && !box) map.Set(i, j, CellState::kFree);
+      if (free(map.CellCenter(i, j))) map.Set(i, j, CellState::kFree);
     }
   }
   return map;
+}
+
+// A room 8 m x 6 m (free x in [0, 8], y in [0, 6]) with what makes a place recognizable: a
+// pillar, a box against the north wall and an alcove in the east wall.
+OccupancyMap Room() {
+  return FreeWhere(180, 140, [](const Eigen::Vector2d& c) {
+    const bool room = c.x() > 0 && c.x() < 8 && c.y() > 0 && c.y() < 6;
+    const bool alcove = c.x() >= 8 && c.x() < 8.8 && c.y() > 1.0 && c.y() < 2.2;
+    const bool pillar = std::hypot(c.x() - 5.0, c.y() - 2.0) < 0.3;
+    const bool box = c.x() > 1.0 && c.x() < 2.2 && c.y() > 5.2;
+    return (room || alcove) && !pillar && !box;
+  });
 }
 
 // Global localization (amcl's global_localization): a filter started at a wrong pose (4 m off,
@@ -283,15 +290,9 @@ TEST(ParticleFilter, SonarEchoesOffPeopleAreSkippedLikeTheLasers) {
 // A hall (20 m x 14 m): driving along its south wall, 2 m from it, the only wall the sonar ring
 // reaches (6.5 m) is that one, and the laser strip sees nothing.
 OccupancyMap Hall() {
-  const Eigen::Vector3d origin(-0.5, -0.5, 0.0);
-  OccupancyMap map(420, 300, kRes, origin, CellState::kOccupied);
-  for (int j = 0; j < map.Height(); ++j) {
-    for (int i = 0; i < map.Width(); ++i) {
-      const Eigen::Vector2d c = map.CellCenter(i, j);
-      if (c.x() > 0 && c.x() < 20 && c.y() > 0 && c.y() < 14) map.Set(i, j, CellState::kFree);
-    }
-  }
-  return map;
+  return FreeWhere(420, 300, [](const Eigen::Vector2d& c) {
+    return c.x() > 0 && c.x() < 20 && c.y() > 0 && c.y() < 14;
+  });
 }
 
 // A sonar echo is the nearest wall anywhere in the 30 deg cone (Sense casts it so): off the
