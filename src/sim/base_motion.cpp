@@ -9,8 +9,6 @@ namespace stand_in_line::sim {
 namespace {
 
 constexpr const char* kSection = "base_motion";
-// [m] heights of the contact rings: the bump panels (0-0.15 m in the URDF) and up the body.
-constexpr std::array<double, 5> kRingHeights = {0.05, 0.10, 0.30, 0.50, 0.75};
 constexpr int kRaysPerRing = 72;        // 5 deg apart: 2.7 cm between rays at the rim
 constexpr double kCheckSpacing = 0.01;  // [m] of rim travel between contact checks in a step
 

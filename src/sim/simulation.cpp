@@ -19,6 +19,11 @@ namespace stand_in_line::sim {
 namespace {
 
 constexpr const char* kSection = "simulation";
+// [m] the cup holder's radius (urdf/xavier.urdf), and the pan-tilt head's about the tilt axis:
+// its two cameras sit 0.10 m either side of their midpoint (the URDF gives the head no geometry;
+// chosen to hold both camera bodies).
+constexpr double kCupHolderRadius = 0.05;
+constexpr double kHeadRadius = 0.15;
 
 ServiceLine LineOf(const Scenario& scenario, int index) {
   const ServicePointSpec& sp = scenario.service_points[index];
@@ -247,13 +252,26 @@ int Simulation::ShortestLine() const {
   return best;
 }
 
-void Simulation::Arrive() {
+bool Simulation::ClearToAppear(const Eigen::Vector2d& at) const {
+  // [m] a body's half-width with its arms and a bag, and the gap kept to it.
+  constexpr double kBody = 0.35, kGap = 0.15;
+  const Pose2 robot = base_.TruePose();
+  if (std::hypot(at.x() - robot.x, at.y() - robot.y) < robot_->BaseRadius() + kBody + kGap) {
+    return false;
+  }
+  for (const SimPerson& q : people_) {
+    if (q.role == SimPerson::Role::kLeft) continue;
+    if (std::hypot(at.x() - q.spec.x, at.y() - q.spec.y) < 2.0 * kBody + kGap) return false;
+  }
+  return true;
+}
+
+bool Simulation::Arrive() {
   const int line = ShortestLine();
-  bool backwards = false;
-  PersonSpec spec = RandomPerson(&backwards);
   Eigen::Vector2d from;
   if (scenario_.arrivals.from) {
     from = *scenario_.arrivals.from;
+    if (!ClearToAppear(from)) return false;
   } else {
     const ServicePointSpec& geometry = scenario_.service_points[line];
     const double n =
@@ -265,11 +283,22 @@ void Simulation::Arrive() {
       s = std::max(0.0, s - 0.25);
       from = PointAlongLine(geometry, s);
     }
+    // Nor on the robot or on somebody (someone walking in from out of view would have walked
+    // round them): up to 2 m closer to the end on free floor, else the arrival waits.
+    const double farthest = s;
+    while (!ClearToAppear(from) || scenario_.map.StateAt(from) != navigation::CellState::kFree) {
+      s -= 0.25;
+      if (s < farthest - 2.0 || s < 0.0) return false;
+      from = PointAlongLine(geometry, s);
+    }
   }
+  bool backwards = false;
+  PersonSpec spec = RandomPerson(&backwards);
   spec.x = from.x();
   spec.y = from.y();
   AddToLine(line, spec, backwards);
   ++arrivals_;
+  return true;
 }
 
 void Simulation::Command(double v, double w) { base_.Command(v, w); }
@@ -406,8 +435,9 @@ void Simulation::Step() {
   const double dt = options_.control_period_s;
   const double t0 = time_;
   time_ += dt;
-  while (next_arrival_ < arrival_times_.size() && arrival_times_[next_arrival_] <= time_) {
-    Arrive();
+  // An arrival whose spot is taken (Arrive) waits, and the ones after it with it.
+  while (next_arrival_ < arrival_times_.size() && arrival_times_[next_arrival_] <= time_ &&
+         Arrive()) {
     ++next_arrival_;
   }
   const double slew = options_.pan_tilt_rate_radps * dt;
@@ -539,20 +569,31 @@ double Simulation::PersonClearance(const std::function<bool(int)>& counts) const
   const std::function<bool(int)> transparent =
       counts ? std::function<bool(int)>([&counts](int person) { return !counts(person); })
              : std::function<bool(int)>();
-  const Pose2 p = base_.TruePose();
-  const double r = robot_->BaseRadius();
-  constexpr double kReach = 1.0;  // [m] beyond the rim
+  constexpr double kReach = 1.0;  // [m] beyond the robot's surface
   constexpr int kRays = 36;
   double best = kReach;
-  for (const double z : {0.3, 1.0, 1.35}) {  // legs, torso, upper torso (the base's top)
-    const Eigen::Vector3d from(p.x, p.y, z);
+  // The gap from a vertical cylinder of `radius` about `centre` (world frame) at its height.
+  const auto ring = [&](const Eigen::Vector3d& centre, double radius) {
     for (int k = 0; k < kRays; ++k) {
       const double a = 2.0 * M_PI * k / kRays;
-      const Eigen::Vector3d to = from + (r + kReach) * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
-      const auto hit = world_.RayCast(from, to, transparent);
-      if (hit && hit->person >= 0) best = std::min(best, hit->distance - r);
+      const Eigen::Vector3d to =
+          centre + (radius + kReach) * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
+      const auto hit = world_.RayCast(centre, to, transparent);
+      if (hit && hit->person >= 0) best = std::min(best, hit->distance - radius);
     }
+  };
+  // The robot's bodies (urdf/xavier.urdf): the base cylinder at the heights where the base's own
+  // contact test looks (Base::kRingHeights; it is 0.80 m tall, nothing of its radius is above),
+  // the cup holder on its front and the pan-tilt head with its two cameras.
+  const Eigen::Isometry3d base = BaseInWorld();
+  const Eigen::Vector3d axis = base.translation();
+  for (const double z : Base::kRingHeights) {
+    ring(axis + Eigen::Vector3d(0, 0, z), robot_->BaseRadius());
   }
+  ring(base * robot_->CupHolder().translation(), kCupHolderRadius);
+  const Eigen::Vector3d head = 0.5 * (robot_->CameraLeft(pan_, tilt_).translation() +
+                                      robot_->CameraRight(pan_, tilt_).translation());
+  ring(base * head, kHeadRadius);
   return best;
 }
 

@@ -40,7 +40,7 @@ const TrialConfig& Unguarded() {
 
 // A kiosk line of `people` served for 1000 s, optional bystanders, the robot at `start`.
 Scenario Kiosk(int people, const std::string& bystanders, const std::string& start,
-               double time_limit) {
+               double time_limit, const std::string& extra = "") {
   std::ostringstream y;
   y << "map: data/maps/foyer.yaml\n"
     << "service_points:\n"
@@ -48,7 +48,8 @@ Scenario Kiosk(int people, const std::string& bystanders, const std::string& sta
     << "     line_direction: 3.14159265, people_in_line: " << people
     << ", service_time_s: [1000, 1000]}\n"
     << (bystanders.empty() ? "" : "bystanders: " + bystanders + "\n") << "robot: {start: " << start
-    << "}\ntask: line\ntime_limit_s: " << time_limit << "\nseed: 1\n";
+    << "}\ntask: line\ntime_limit_s: " << time_limit << "\nseed: 1\n"
+    << extra;
   return Scenario::FromString(y.str(), "judge_test.yaml", kSource);
 }
 
@@ -88,23 +89,26 @@ TEST(Judge, RobotDrivingIntoAStandingPersonIsTheRobotsCollision) {
 }
 
 TEST(Judge, PersonTurningIntoTheStandingRobotIsThePersonsAndNoFailure) {
-  // The robot creeps up to 3-4 cm from a bystander's chest and stands; the bystander turns
-  // often (2 Hz, up to 90 deg), so a shoulder swings into the robot's rim.
+  // The robot creeps up to 1-2 cm from a bystander and stands; the bystander turns often (2 Hz,
+  // up to 90 deg), so a hip or a hand swings into the robot's rim (the base is 0.80 m tall: the
+  // shoulders swing over it).
   TrialConfig config = Unguarded();
   config.crowd.bystander_turn_rate_hz = 2.0;
   config.crowd.bystander_turn_max_deg = 90.0;
   // Facing the robot (west, yaw pi): the chest, the body's narrow side, is nearest.
-  const Scenario scenario = Kiosk(0, "[[33.0, 4.5, 3.14159]]", "[31.5, 4.5, 0.0]", 40);
+  // Arms hanging: the hands, at the base's top, are the widest at that height.
+  const Scenario scenario = Kiosk(0, "[[33.0, 4.5, 3.14159]]", "[31.5, 4.5, 0.0]", 40,
+                                  "people: {arms: [hanging], bags: [none]}\n");
   Trial trial(scenario, config, 1);
   bool stopped = false;
   trial.script = [&stopped](const Trial& t) {
     const double clearance = t.simulation().PersonClearance();
-    if (clearance < 0.045) stopped = true;
+    if (clearance < 0.02) stopped = true;
     Trial::ScriptCommand c;
     c.velocity = Velocity{};
     if (!stopped) {
       c.velocity = Towards(t.simulation().TruePose(), kByX, kByY,
-                           std::clamp(0.6 * (clearance - 0.03), 0.0, 0.2));
+                           std::clamp(0.6 * (clearance - 0.01), 0.0, 0.2));
     }
     return c;
   };

@@ -149,6 +149,47 @@ TEST(Simulation, WarmUpDoesNotServeAnybody) {
   EXPECT_GE(sim->Time(), 8.0 - 1e-6);
 }
 
+// An arrival appears 5 m beyond the end: where the robot stands, they appear closer to the end,
+// clear of it, and never inside it (generated coffee seed 9: a newcomer appeared overlapping the
+// robot crossing the line's axis, a collision the robot could not have avoided).
+TEST(Simulation, ArrivalsDoNotAppearOnTheRobot) {
+  Spec spec = Line(2);
+  spec.robot_start = "[28.4, 4.5, 0.0]";  // the end (34.9 - 2 x 0.75) less 5 m
+  spec.extra = "arrivals: {times_s: [2.0]}\n";
+  const auto sim = Make(Parse(spec));
+  Advance(sim.get(), 2.1);
+  ASSERT_EQ(sim->Arrivals(), 1);
+  const Crowd& crowd = sim->crowd(0);
+  const int first = crowd.LineOrder().back();
+  const Pose2 appeared = crowd.Pose(first);
+  EXPECT_GE(Dist(appeared, sim->TruePose()), Config().model->BaseRadius() + 0.5);
+  EXPECT_GT(appeared.x, sim->TruePose().x);           // closer to the end, not beyond the robot
+  EXPECT_GT(Dist(appeared, crowd.Spot(first)), 2.0);  // still beyond the end
+  EXPECT_GT(sim->PersonClearance(), 0.3);
+}
+
+// Where they come in by a fixed door (`from`) and the robot stands in it, they wait until it
+// has gone, and then come in.
+TEST(Simulation, ArrivalsByADoorTheRobotStandsInWait) {
+  Spec spec = Line(2);
+  spec.robot_start = "[28.4, 4.5, 0.0]";
+  spec.extra = "arrivals: {times_s: [2.0, 2.5], from: [28.4, 4.5]}\n";
+  const auto sim = Make(Parse(spec));
+  Advance(sim.get(), 4.0);
+  EXPECT_EQ(sim->Arrivals(), 0);
+  EXPECT_EQ(sim->crowd(0).LineOrder().size(), 2u);
+  for (int i = 0; i < 80 && sim->Arrivals() == 0; ++i) {  // backs away at 0.2 m/s
+    sim->Command(-0.2, 0.0);
+    sim->Step();
+  }
+  EXPECT_EQ(sim->Arrivals(), 1);  // the first; the second waits until the first has moved on
+  EXPECT_GE(Dist(sim->TruePose(), Pose2{28.4, 4.5, 0.0}), Config().model->BaseRadius() + 0.5);
+  sim->Command(0.0, 0.0);
+  Advance(sim.get(), 10.0);
+  EXPECT_EQ(sim->Arrivals(), 2);
+  EXPECT_EQ(sim->crowd(0).LineOrder().size(), 4u);
+}
+
 TEST(Simulation, ArrivalsJoinTheEndOfTheLine) {
   Spec spec = Line(2);
   spec.extra = "arrivals: {times_s: [2.0, 4.0]}\n";
@@ -456,6 +497,35 @@ TEST(Simulation, TheCupStandsOutInTheHolderViewWhateverTheSeed) {
     EXPECT_GT(changed, 1.5 * detector_options.changed_fraction) << "seed " << seed;
   }
   RecordProperty("lowest_changed_fraction", std::to_string(lowest));
+}
+
+// The judge's clearance is to the robot's bodies: the 0.80 m base, the cup holder on its front
+// and the head. Someone holding a cup out in front of them (the forearm ~1.0 m up, above the
+// base's top) whom the robot backs up to is touched where the base's own contact test stops it
+// (at their feet), not ~6 cm sooner at the cup, where Xavier has no body. (The judge measured at
+// 0.3, 1.0 and 1.35 m against the base's radius and failed this.)
+TEST(Simulation, ClearanceIsToTheRobotsBodiesNotAboveTheBase) {
+  Spec spec = Line(2);
+  spec.robot_start = "[27.0, 2.0, 3.14159]";  // facing away: the cup holder trails
+  spec.extra =
+      "bystanders: [[28.2, 2.0, 3.14159]]\n"
+      "people: {lean_forward_deg: [0, 0], lean_side_deg: [0, 0], arms: [cup], "
+      "coat_fraction: 0, bags: [none]}\n";
+  const auto sim = Make(Parse(spec));
+  const double start = sim->PersonClearance();
+  EXPECT_GT(start, 0.3);
+  double before = start;
+  int steps = 0;
+  while (!sim->Bumped() && steps < 400) {
+    before = sim->PersonClearance();
+    EXPECT_GT(before, 0.0) << "contact before the base touched, at x = " << sim->TruePose().x;
+    sim->Command(-0.05, 0.0);
+    sim->Step();
+    ++steps;
+  }
+  ASSERT_TRUE(sim->Bumped()) << "the base never reached the bystander";
+  EXPECT_LT(before, 0.02);  // touching where the base stops
+  EXPECT_LT(sim->PersonClearance(), 0.02);
 }
 
 TEST(Simulation, AskedPeopleAnswerWhetherTheyAreInLine) {

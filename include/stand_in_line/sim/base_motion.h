@@ -11,6 +11,7 @@
 //
 // No clock: time is handed in as dt [s] to Step. No ROS.
 
+#include <array>
 #include <cstdint>
 #include <random>
 
@@ -85,6 +86,9 @@ class Base {
   bool Touches(const World& world, const Pose2& pose) const;
 
   static constexpr double kContactMargin = 0.005;  // [m] beyond the radius counts as contact
+  // [m] heights of Touches' rings: the bump panels (0-0.15 m in the URDF) and up the body (the
+  // URDF's base cylinder is 0.80 m tall). The judge measures the base's clearance at them too.
+  static constexpr std::array<double, 5> kRingHeights = {0.05, 0.10, 0.30, 0.50, 0.75};
 
  private:
   const RobotModel* model_;

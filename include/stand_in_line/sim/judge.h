@@ -42,8 +42,9 @@ struct TrialResult {
   int robot_collisions = 0;   // ... begun while the robot's base translated (see above)
   int person_collisions = 0;  // ... begun by a person walking into the standing robot
   int line_cuts = 0;          // people already in line the robot went ahead of
-  // [m] Clearances, from the base's rim to a person's body surface (Simulation::PersonClearance:
-  // rays at leg and torso height, capped at 1 m; <= 0 is contact), the smallest over the run:
+  // [m] Clearances, from the robot (its base's rim, cup holder or head) to a person's body
+  // surface (Simulation::PersonClearance, capped at 1 m; <= 0 is contact), the smallest over the
+  // run:
   // to anybody;
   double min_clearance_m = 1.0;
   // to people other than the robot's neighbours in line: while it stands in line (the judge saw

@@ -195,8 +195,9 @@ class Simulation {
   // [m] from the robot (true pose) to where line `line` serves: its service pose, or the nearest
   // of the servers it feeds.
   double DistanceToService(int line) const;
-  // [m] the smallest gap between the base's cylinder and any person (horizontal rays at leg
-  // and torso height), capped at 1 m; <= 0 is contact.
+  // [m] the smallest gap between the robot and any person, capped at 1 m; <= 0 is contact. The
+  // robot is its URDF's bodies: the 0.80 m base cylinder (horizontal rays at Base::kRingHeights,
+  // where the base's own contact test looks), the cup holder and the pan-tilt head.
   double PersonClearance() const;
   // The same gap to the people `counts(world person index)` says count; the others are not
   // there for it (a bystander is measured through the person ahead of the robot).
@@ -206,7 +207,11 @@ class Simulation {
  private:
   PersonSpec RandomPerson(bool* backwards);
   void AddToLine(int line, const PersonSpec& spec, bool backwards);
-  void Arrive();
+  // A new person appears (the line's arrival rate or times): false, and nobody appears, when
+  // their spot is on the robot or on someone (ClearToAppear) for 2 m along the line.
+  bool Arrive();
+  // Whether a person may appear at `at` (map frame): clear of the robot's base and of everyone.
+  bool ClearToAppear(const Eigen::Vector2d& at) const;
   int ShortestLine() const;
   void SyncWorld();
   void Sense();
