@@ -129,14 +129,13 @@ TEST_F(ScenarioCommand, GeneratedBatchRowsRerunAlone) {
 }
 
 // The fixed subset of the generated benchmark (bench/generated.md): line seeds 1-5, coffee seeds
-// 6-10. Every trial runs to a judged end, and no fewer succeed than when last measured: line 3
-// of 5 (2 before the sonar's cone model); coffee 3 of 5. Coffee was 4 of 5 with the axis model:
-// seed 9 then delivered, and now, its route changed, meets a person walking into the door on its
-// way back (the robot does not yield to walkers yet, issue 16), while seeds 1-80 went from 37 to
-// 57 delivered.
+// 6-10. Every trial runs to a judged end, and no fewer succeed than when last measured: line 4
+// of 5 (2 before the sonar's cone model, 3 before the judge measured the robot's own bodies:
+// seed 1 touched someone's cup above the base); coffee 4 of 5 (seed 9 met a newcomer who
+// appeared on the robot in the door, until arrivals waited for a clear spot).
 TEST_F(ScenarioCommand, GeneratedSubsetMeetsItsFloor) {
-  for (const auto& [task, seed, floor] : {std::tuple<std::string, int, int>{"line", 1, 3},
-                                          std::tuple<std::string, int, int>{"coffee", 6, 3}}) {
+  for (const auto& [task, seed, floor] : {std::tuple<std::string, int, int>{"line", 1, 4},
+                                          std::tuple<std::string, int, int>{"coffee", 6, 4}}) {
     const auto run =
         RunSil("trials --generate 5 --seed " + std::to_string(seed) + " --task " + task +
                " --jobs 2 --root " + kSource + " --json " + Path(task + ".json"));

@@ -43,7 +43,9 @@
 //              times_s: [12],                   #   Poisson arrivals from start_s, plus these
 //              from: [x, y]}                    #   fixed times [s]; `from`: where arrivals
 //                                               #   appear (free floor; default: 5 m beyond the
-//                                               #   line's end along it)
+//                                               #   line's end along it, up to 2 m nearer
+//                                               #   where the robot or someone stands there;
+//                                               #   an arrival waits while all is taken)
 //   bystanders: [[x, y, yaw], ...]              # optional, at most kMaxBystanders (50)
 //   people:                        # optional; each person's body is drawn from these (the
 //                                  # distributions and their sources: sim/body.h). A range
