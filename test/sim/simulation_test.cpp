@@ -499,12 +499,12 @@ TEST(Simulation, TheCupStandsOutInTheHolderViewWhateverTheSeed) {
   RecordProperty("lowest_changed_fraction", std::to_string(lowest));
 }
 
-// The judge's clearance is to the robot's bodies: the 0.80 m base, the cup holder on its front
-// and the head. Someone holding a cup out in front of them (the forearm ~1.0 m up, above the
-// base's top) whom the robot backs up to is touched where the base's own contact test stops it
-// (at their feet), not ~6 cm sooner at the cup, where Xavier has no body. (The judge measured at
-// 0.3, 1.0 and 1.35 m against the base's radius and failed this.)
-TEST(Simulation, ClearanceIsToTheRobotsBodiesNotAboveTheBase) {
+// The judge's clearance is to the robot's bodies: the 0.80 m base at the heights its own contact
+// test looks (down to the bump band), the cup holder on its front and the head. Backing up to
+// someone holding a cup out, the bump band touches their feet first: the judge sees no contact
+// before the base does, and sees it where the base does. (Measuring at 0.3, 1.0 and 1.35 m, as it
+// did, it still saw a 6 cm gap when the base had touched.)
+TEST(Simulation, JudgedContactIsWhereTheBaseTouches) {
   Spec spec = Line(2);
   spec.robot_start = "[27.0, 2.0, 3.14159]";  // facing away: the cup holder trails
   spec.extra =
